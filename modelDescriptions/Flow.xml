@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Flow" guid="{6e2b9d41-0c7f-4a53-b8e6-91d3f5a7c204}" description="2D unsteady lattice Boltzmann CFD of moving bodies (square beam rig; car follows): forces and moment for co-simulation" version="0.1.0" generationTool="fmi2 (Rust) 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Flow" guid="{6e2b9d41-0c7f-4a53-b8e6-91d3f5a7c204}" description="2D unsteady lattice Boltzmann CFD of moving bodies (square beam rig, braking car with a rotating wing): forces and moment for co-simulation" version="0.1.0" generationTool="fmi2 (Rust) 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Flow" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -44,8 +44,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.005"/>
   <ModelVariables>
-    <ScalarVariable name="resolution" valueReference="0" description="Grid spacing of the lattice" causality="parameter" variability="fixed">
-      <Real unit="m" min="0" start="0.0025"/>
+    <ScalarVariable name="resolution" valueReference="0" description="Grid spacing of the lattice (0: the configuration's default, 2.5 mm for the beam, 25 mm for the car)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="1" description="Air density" causality="parameter" variability="fixed">
       <Real unit="kg/m3" min="0" start="1.225"/>
@@ -53,8 +53,8 @@
     <ScalarVariable name="viscosity" valueReference="2" description="Kinematic viscosity of the air" causality="parameter" variability="fixed">
       <Real unit="m2/s" min="0" start="0.000015"/>
     </ScalarVariable>
-    <ScalarVariable name="span" valueReference="3" description="Span the 2D forces per metre are multiplied by (beam: its 540 mm length)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0" start="0.54"/>
+    <ScalarVariable name="span" valueReference="3" description="Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="mach_limit" valueReference="4" description="Lattice Mach number of the fastest free stream; sets the lattice time step" causality="parameter" variability="fixed">
       <Real min="0" max="0.3" start="0.1"/>
@@ -89,7 +89,13 @@
     <ScalarVariable name="turbulence_length" valueReference="14" description="Integral length scale of the inflow turbulence (the study's tunnel: 0.05 m)" causality="parameter" variability="fixed">
       <Real unit="m" min="0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cg_to_front_axle" valueReference="15" description="Car: distance of the centre of gravity behind the front axle, as the Vehicle FMU's parameter (the moment reference)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="1.0428"/>
+    </ScalarVariable>
+    <ScalarVariable name="cg_height" valueReference="16" description="Car: height of the centre of gravity above the road, as the Vehicle FMU's parameter" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="0.48"/>
+    </ScalarVariable>
+    <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)" causality="parameter" variability="fixed">
       <String start="beam"/>
     </ScalarVariable>
     <ScalarVariable name="output_dir" valueReference="1" description="Directory for flow-field pictures (PNG, vorticity) and VTK image data (empty: none)" causality="parameter" variability="fixed">
@@ -113,7 +119,7 @@
     <ScalarVariable name="pitch_rate" valueReference="105" description="Pitch rate" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="wing_angle" valueReference="106" description="Wing angle relative to the body, positive leading edge down like pitch (0: zero position; no wing in the beam configuration)" causality="input" variability="continuous">
+    <ScalarVariable name="wing_angle" valueReference="106" description="Wing angle relative to the body, positive leading edge down like pitch (0: zero position; the beam has no wing)" causality="input" variability="continuous">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="wing_rate" valueReference="107" description="Wing angular rate" causality="input" variability="continuous">
@@ -152,8 +158,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="26" dependencies="" dependenciesKind=""/>
-      <Unknown index="27" dependencies="" dependenciesKind=""/>
       <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
       <Unknown index="30" dependencies="" dependenciesKind=""/>
@@ -161,10 +165,10 @@
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
       <Unknown index="34" dependencies="" dependenciesKind=""/>
+      <Unknown index="35" dependencies="" dependenciesKind=""/>
+      <Unknown index="36" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
@@ -172,6 +176,8 @@
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -57,6 +57,14 @@ CG = (-0.44 * WHEELBASE, 0.48)
 FRONTAL_AREA = 1.83
 DRAG_COEFFICIENT = 0.32
 
+# Effective width (m) the Flow FMU multiplies its 2D loads per metre by: the `span` parameter's
+# default for the car. It matches the 2D profile's drag to the reference car's drag area:
+# EFFECTIVE_WIDTH = DRAG_COEFFICIENT * FRONTAL_AREA / (D' / q), where D' / q (m) is the 2D drag
+# per metre over the dynamic pressure at the design state (40.31 m/s, wing angle 0, design
+# pose, the default grid), as `cargo xtask flow-grid` prints it.
+DRAG_AREA_PER_METRE_2D = 1.0  # PROVISIONAL
+EFFECTIVE_WIDTH = round(DRAG_COEFFICIENT * FRONTAL_AREA / DRAG_AREA_PER_METRE_2D, 3)
+
 # ---------------------------------------------------------------------------------------------
 # Body outline: control points (x, z, h, corner), counter-clockwise (x right, z up), starting
 # at the rear end of the flat floor and running forward along the underside, up the nose,
@@ -309,6 +317,9 @@ def main():
         "height": HEIGHT,
         "frontal_area_m2": FRONTAL_AREA,
         "drag_coefficient": DRAG_COEFFICIENT,
+        "drag_area_m2": round(DRAG_COEFFICIENT * FRONTAL_AREA, 4),
+        "drag_area_per_metre_2d_m": DRAG_AREA_PER_METRE_2D,
+        "effective_width_m": EFFECTIVE_WIDTH,
         "front_axle_x": 0.0,
         "rear_axle_x": -WHEELBASE,
         "front_overhang": FRONT_OVERHANG,

@@ -35,6 +35,31 @@ impl Shape {
     }
 }
 
+impl Shape {
+    /// The smallest axis-aligned box `(x_min, x_max, y_min, y_max)` around the outline placed
+    /// at `position` and turned counter-clockwise by `angle` (lattice units, rad).
+    pub fn extent(&self, position: (f64, f64), angle: f64) -> (f64, f64, f64, f64) {
+        match self {
+            Shape::Circle { radius } => (
+                position.0 - radius,
+                position.0 + radius,
+                position.1 - radius,
+                position.1 + radius,
+            ),
+            Shape::Polygon { vertices } => {
+                let (s, c) = angle.sin_cos();
+                vertices.iter().fold(
+                    (f64::MAX, f64::MIN, f64::MAX, f64::MIN),
+                    |(x0, x1, y0, y1), &(x, y)| {
+                        let (px, py) = (position.0 + c * x - s * y, position.1 + s * x + c * y);
+                        (x0.min(px), x1.max(px), y0.min(py), y1.max(py))
+                    },
+                )
+            }
+        }
+    }
+}
+
 /// A rigid body: shape, pose and velocity (lattice units; angle in rad, counter-clockwise).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Body {
@@ -96,9 +121,25 @@ impl Body {
         )
     }
 
+    /// The outline's vertices at the body's pose (lattice units), into `out` (polygons; a
+    /// circle leaves it empty).
+    pub fn placed_vertices(&self, out: &mut Vec<(f64, f64)>) {
+        out.clear();
+        if let Shape::Polygon { vertices } = &self.shape {
+            let (s, c) = self.angle.sin_cos();
+            let (px, py) = self.position;
+            out.extend(
+                vertices
+                    .iter()
+                    .map(|&(x, y)| (px + c * x - s * y, py + s * x + c * y)),
+            );
+        }
+    }
+
     /// Where the segment from `from` (outside) to `to` (inside) first crosses the surface,
-    /// as a fraction of its length in (0, 1]; found by bisection on `contains`, which works
-    /// for every shape to 2^-40 of a link.
+    /// as a fraction of its length in (0, 1]: exact for circles and polygons (the nearest
+    /// intersection with an edge), by bisection on `contains` (to 2^-40 of a link) should
+    /// round-off hide the crossing of a segment that barely enters a corner.
     pub fn crossing(&self, from: (f64, f64), to: (f64, f64)) -> f64 {
         if let Shape::Circle { radius } = self.shape {
             // Exact for a circle: the smaller root of |from + t (to - from) - c| = r.
@@ -109,6 +150,12 @@ impl Body {
             let c = fx * fx + fy * fy - radius * radius;
             let discriminant = (b * b - 4.0 * a * c).max(0.0);
             return ((-b - discriminant.sqrt()) / (2.0 * a)).clamp(1e-6, 1.0);
+        }
+        if let Shape::Polygon { vertices } = &self.shape {
+            let (a, b) = (self.to_body_frame(from), self.to_body_frame(to));
+            if let Some(t) = first_edge_crossing(vertices, a, b) {
+                return t.max(1e-6);
+            }
         }
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..40 {
@@ -127,6 +174,30 @@ impl Body {
     }
 }
 
+/// The smallest fraction `t` in [0, 1] at which the segment `a + t (b - a)` meets an edge of
+/// the closed polygon `vertices`, if any.
+fn first_edge_crossing(vertices: &[(f64, f64)], a: (f64, f64), b: (f64, f64)) -> Option<f64> {
+    let d = (b.0 - a.0, b.1 - a.1);
+    let n = vertices.len();
+    let mut first: Option<f64> = None;
+    for i in 0..n {
+        let (p, q) = (vertices[i], vertices[(i + 1) % n]);
+        let e = (q.0 - p.0, q.1 - p.1);
+        let denominator = d.0 * e.1 - d.1 * e.0;
+        if denominator == 0.0 {
+            continue;
+        }
+        // a + t d = p + s e, solved with cross products.
+        let w = (p.0 - a.0, p.1 - a.1);
+        let t = (w.0 * e.1 - w.1 * e.0) / denominator;
+        let s = (w.0 * d.1 - w.1 * d.0) / denominator;
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) && first.is_none_or(|f| t < f) {
+            first = Some(t);
+        }
+    }
+    first
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,7 +214,10 @@ mod tests {
             (5.0, 5.0),
         );
         assert!(square.contains((5.5, 4.5)) && !square.contains((6.5, 5.0)));
-        assert!((square.crossing((6.5, 5.0), (5.5, 5.0)) - 0.5).abs() < 1e-9);
+        assert!((square.crossing((6.5, 5.0), (5.5, 5.0)) - 0.5).abs() < 1e-15);
+        // A diagonal link through the corner region: the first of the two edges it meets.
+        let t = square.crossing((6.5, 6.2), (5.5, 5.2));
+        assert!((t - 0.5).abs() < 1e-15, "{t}");
         let turned = Body {
             angle: std::f64::consts::FRAC_PI_4,
             ..square

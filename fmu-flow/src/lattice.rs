@@ -49,13 +49,14 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::body::Body;
+use crate::body::{Body, Shape};
 use crate::collision::{
     Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, equilibrium, moving_wall_term,
     stress_part,
 };
 use crate::kernel::{Params, RowOut, run_kernel};
 use crate::sponge::Sponge;
+use crate::wall_function::Road;
 
 /// The direction with the y component of each direction reversed.
 const MIRROR_Y: [usize; 9] = [0, 1, 4, 3, 2, 8, 7, 6, 5];
@@ -127,6 +128,9 @@ pub struct Lattice {
     /// velocity. Set it when the inlet carries fluctuations the sponge should not copy.
     #[serde(default)]
     pub sponge_velocity: Option<(f64, f64)>,
+    /// The road's wall model on the first row above a slip floor (row 0), if any.
+    #[serde(default)]
+    pub road: Option<Road>,
     /// Links into bodies, by (cell, incoming direction); ordered, so the force sum runs in
     /// the same order in every instance and a restored state continues bit for bit.
     links: BTreeMap<(usize, usize), Link>,
@@ -141,6 +145,12 @@ pub struct Lattice {
     /// Scratch list for rebuilding one row's runs without allocating.
     #[serde(skip)]
     spare_runs: Vec<(usize, usize)>,
+    /// Scratch list of a polygon's placed vertices, for marking its cells.
+    #[serde(skip)]
+    placed_outline: Vec<(f64, f64)>,
+    /// Scratch list of one row's crossings of a polygon's edges.
+    #[serde(skip)]
+    row_crossings: Vec<f64>,
 }
 
 impl Lattice {
@@ -163,10 +173,13 @@ impl Lattice {
             inlet_velocity: vec![(0.0, 0.0); ny],
             sponge: None,
             sponge_velocity: None,
+            road: None,
             links: BTreeMap::new(),
             uncovered: Vec::new(),
             runs: Vec::new(),
             spare_runs: Vec::new(),
+            placed_outline: Vec::new(),
+            row_crossings: Vec::new(),
         }
     }
 
@@ -198,10 +211,44 @@ impl Lattice {
         let (nx, ny) = (self.nx, self.ny);
         let (xs, ys) = self.bounding_box(index);
         let body = &self.bodies[index];
-        for y in ys.clone() {
-            for x in xs.clone() {
-                if self.cells[y * nx + x] == Cell::Fluid && body.contains((x as f64, y as f64)) {
-                    self.cells[y * nx + x] = Cell::Body(index as u16);
+        let marker = Cell::Body(index as u16);
+        if let Shape::Polygon { .. } = body.shape {
+            // Even-odd scanlines over the placed outline: the cells of row y inside are those
+            // in [c0, c1), [c2, c3), ... of the row's sorted edge crossings, as `contains`
+            // decides, at the cost of one pass over the edges per row.
+            let mut placed = std::mem::take(&mut self.placed_outline);
+            let mut crossings = std::mem::take(&mut self.row_crossings);
+            body.placed_vertices(&mut placed);
+            let n = placed.len();
+            for y in ys.clone() {
+                let row = y as f64;
+                crossings.clear();
+                for i in 0..n {
+                    let (a, b) = (placed[i], placed[(i + 1) % n]);
+                    if (a.1 > row) != (b.1 > row) {
+                        crossings.push(a.0 + (row - a.1) * (b.0 - a.0) / (b.1 - a.1));
+                    }
+                }
+                crossings.sort_by(f64::total_cmp);
+                for pair in crossings.chunks_exact(2) {
+                    let first = pair[0].ceil().max(xs.start as f64) as usize;
+                    let end = pair[1].ceil().min(xs.end as f64) as usize;
+                    for x in first..end {
+                        if self.cells[y * nx + x] == Cell::Fluid {
+                            self.cells[y * nx + x] = marker;
+                        }
+                    }
+                }
+            }
+            self.placed_outline = placed;
+            self.row_crossings = crossings;
+        } else {
+            for y in ys.clone() {
+                for x in xs.clone() {
+                    if self.cells[y * nx + x] == Cell::Fluid && body.contains((x as f64, y as f64))
+                    {
+                        self.cells[y * nx + x] = marker;
+                    }
                 }
             }
         }
@@ -410,6 +457,7 @@ impl Lattice {
             ny: self.ny,
             relaxation: self.relaxation,
             force: self.force,
+            road: self.road,
         };
         let params = Params::new(self.relaxation, self.force);
         let kernel = run_kernel(&params);
@@ -668,6 +716,7 @@ struct StepContext<'a> {
     ny: usize,
     relaxation: Relaxation,
     force: (f64, f64),
+    road: Option<Road>,
 }
 
 impl StepContext<'_> {
@@ -691,7 +740,15 @@ impl StepContext<'_> {
                 continue;
             }
             let f = self.pull(x, y);
-            let (post, moments) = collide(&f, self.relaxation, self.force);
+            let force = match self.road {
+                Some(road) if y == 1 && self.cells[x] == Cell::SlipWall => {
+                    let rho: f64 = f.iter().sum();
+                    let jx: f64 = (1..9).map(|q| VELOCITIES[q].0 as f64 * f[q]).sum();
+                    (self.force.0 + road.shear(rho, jx / rho), self.force.1)
+                }
+                _ => self.force,
+            };
+            let (post, moments) = collide(&f, self.relaxation, force);
             for (q, value) in post.iter().enumerate() {
                 out.populations[q * nx + x] = (value - WEIGHTS[q]) as f32;
             }
@@ -791,6 +848,38 @@ fn bounce_from_body(
 mod tests {
     use super::*;
     use crate::body::Shape;
+
+    #[test]
+    fn a_turned_concave_polygon_covers_exactly_the_cells_it_contains() {
+        let relaxation = Relaxation {
+            tau: 0.6,
+            smagorinsky: 0.0,
+        };
+        let mut lattice = Lattice::new(40, 40, relaxation);
+        // An L shape, with vertices on lattice rows and columns before it turns.
+        let vertices = vec![
+            (-8.0, -8.0),
+            (8.0, -8.0),
+            (8.0, -2.0),
+            (-2.0, -2.0),
+            (-2.0, 8.0),
+            (-8.0, 8.0),
+        ];
+        lattice.add_body(Body::at(Shape::Polygon { vertices }, (20.0, 20.0)));
+        for n in 0..12 {
+            let angle = 0.3 * n as f64;
+            let position = (20.0 + 0.37 * n as f64, 20.0 - 0.21 * n as f64);
+            lattice.move_body(0, position, angle, (0.0, 0.0), 0.0);
+            let body = &lattice.bodies[0];
+            for y in 0..40 {
+                for x in 0..40 {
+                    let inside = body.contains((x as f64, y as f64));
+                    let marked = lattice.cell(x, y) == Cell::Body(0);
+                    assert_eq!(inside, marked, "cell ({x}, {y}) at angle {angle}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn moving_a_body_keeps_the_runs_those_of_its_cells() {

@@ -26,8 +26,9 @@ pub mod sponge;
 pub mod turbulence;
 pub mod units;
 pub mod validation;
+pub mod wall_function;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use fmi2::{
     DefaultExperimentInfo, InstantiateContext, Logger, ModelInfo, Slave, SlaveError, StepOutcome,
@@ -46,13 +47,14 @@ use simulation::{FlowSettings, FlowSimulation, Loads};
 pub struct FlowParameters {
     /// The `configuration` name.
     pub configuration: String,
-    /// Grid spacing (m).
+    /// Grid spacing (m; 0: the configuration's default).
     pub resolution: f64,
     /// Air density (kg/m^3).
     pub density: f64,
     /// Kinematic viscosity (m^2/s).
     pub viscosity: f64,
-    /// Span the 2D loads are multiplied by (m).
+    /// Span the 2D loads are multiplied by (m; 0: the configuration's default, the beam's
+    /// length or the car's effective width).
     pub span: f64,
     /// Lattice Mach number of the fastest free stream.
     pub mach_limit: f64,
@@ -78,16 +80,21 @@ pub struct FlowParameters {
     pub turbulence_intensity: f64,
     /// Integral length scale of the inflow turbulence (m).
     pub turbulence_length: f64,
+    /// Car: distance of the centre of gravity behind the front axle (m), as the Vehicle FMU's
+    /// parameter of the same name.
+    pub cg_to_front_axle: f64,
+    /// Car: height of the centre of gravity above the road (m), as the Vehicle FMU's.
+    pub cg_height: f64,
 }
 
 impl Default for FlowParameters {
     fn default() -> Self {
         Self {
             configuration: "beam".into(),
-            resolution: 0.0025,
+            resolution: 0.0,
             density: 1.225,
             viscosity: 1.5e-5,
-            span: 0.54,
+            span: 0.0,
             mach_limit: 0.1,
             max_speed: 0.0,
             smagorinsky: 0.1,
@@ -100,18 +107,51 @@ impl Default for FlowParameters {
             output_interval: 0.05,
             turbulence_intensity: 0.0,
             turbulence_length: 0.05,
+            cg_to_front_axle: DESIGN_CG_TO_FRONT_AXLE,
+            cg_height: DESIGN_CG_HEIGHT,
         }
     }
 }
 
+/// The Vehicle FMU's default distance of the centre of gravity behind the front axle (m):
+/// 0.44 of its 2.370 m wheelbase.
+pub const DESIGN_CG_TO_FRONT_AXLE: f64 = 0.44 * 2.370;
+
+/// The Vehicle FMU's default height of the centre of gravity above the road (m).
+pub const DESIGN_CG_HEIGHT: f64 = 0.48;
+
 impl FlowParameters {
-    /// The solver settings for the initial kinematics `k`.
-    pub fn settings(&self, k: &Kinematics) -> Result<FlowSettings, SlaveError> {
+    /// The solver settings for the initial kinematics `k`, with the configuration's resource
+    /// files (the car's outlines) read from `resources`.
+    pub fn settings(&self, k: &Kinematics, resources: &Path) -> Result<FlowSettings, SlaveError> {
         let configuration: Configuration = self
             .configuration
             .parse()
             .map_err(|e: geometry::UnknownConfiguration| SlaveError::new(e.to_string()))?;
-        let mut domain = configuration.geometry().domain;
+        for (name, value) in [
+            ("cg_to_front_axle", self.cg_to_front_axle),
+            ("cg_height", self.cg_height),
+        ] {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(SlaveError::new(format!(
+                    "{name} = {value} m is invalid: must be positive"
+                )));
+            }
+        }
+        let cg = (-self.cg_to_front_axle, self.cg_height);
+        let mut geometry = configuration
+            .geometry(resources, cg)
+            .map_err(|e| SlaveError::new(e.to_string()))?;
+        if geometry.domain.floor == geometry::Floor::Road
+            && self.domain_below != 0.0
+            && self.domain_below != self.cg_height
+        {
+            return Err(SlaveError::new(format!(
+                "domain_below = {} m is invalid for the {configuration} configuration: the road lies cg_height = {} m below the centre of gravity (leave domain_below at 0)",
+                self.domain_below, self.cg_height
+            )));
+        }
+        let domain = &mut geometry.domain;
         let overrides = [
             (&mut domain.upstream, self.domain_upstream),
             (&mut domain.downstream, self.domain_downstream),
@@ -150,16 +190,25 @@ impl FlowParameters {
         } else {
             k.speed
         };
+        let span = if self.span == 0.0 {
+            geometry.span
+        } else {
+            self.span
+        };
+        let resolution = if self.resolution == 0.0 {
+            geometry.resolution
+        } else {
+            self.resolution
+        };
         Ok(FlowSettings {
-            configuration,
-            resolution: self.resolution,
+            geometry,
+            resolution,
             density: self.density,
             viscosity: self.viscosity,
-            span: self.span,
+            span,
             mach_limit: self.mach_limit,
             fastest_speed,
             smagorinsky: self.smagorinsky,
-            domain: Some(domain),
             turbulence: (self.turbulence_intensity, self.turbulence_length),
         })
     }
@@ -176,6 +225,9 @@ pub struct Flow {
     pub simulation: Option<FlowSimulation>,
     /// Flow-field output, when `output_dir` is set.
     pub writer: Option<FieldWriter>,
+    /// The FMU's unpacked `resources/` directory, where the car's outlines are read from
+    /// (the crate's own `resources/` when the host gave none).
+    pub resources: PathBuf,
 }
 
 impl Flow {
@@ -222,7 +274,7 @@ impl Slave for Flow {
         model_name: "Flow",
         model_identifier: "Flow",
         guid: "{6e2b9d41-0c7f-4a53-b8e6-91d3f5a7c204}",
-        description: "2D unsteady lattice Boltzmann CFD of moving bodies (square beam rig; car follows): forces and moment for co-simulation",
+        description: "2D unsteady lattice Boltzmann CFD of moving bodies (square beam rig, braking car with a rotating wing): forces and moment for co-simulation",
         version: env!("CARGO_PKG_VERSION"),
         default_experiment: DefaultExperimentInfo {
             start_time: 0.0,
@@ -236,10 +288,10 @@ impl Slave for Flow {
 
     const VARIABLES: &'static [V] = &[
         V::real_parameter("resolution", 0, |s| s.params.resolution, |s, v| s.params.resolution = v)
-            .describe("Grid spacing of the lattice")
+            .describe("Grid spacing of the lattice (0: the configuration's default, 2.5 mm for the beam, 25 mm for the car)")
             .unit("m")
             .min(0.0)
-            .start(0.0025),
+            .start(0.0),
         V::real_parameter("density", 1, |s| s.params.density, |s, v| s.params.density = v)
             .describe("Air density")
             .unit("kg/m3")
@@ -251,10 +303,10 @@ impl Slave for Flow {
             .min(0.0)
             .start(1.5e-5),
         V::real_parameter("span", 3, |s| s.params.span, |s, v| s.params.span = v)
-            .describe("Span the 2D forces per metre are multiplied by (beam: its 540 mm length)")
+            .describe("Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)")
             .unit("m")
             .min(0.0)
-            .start(0.54),
+            .start(0.0),
         V::real_parameter("mach_limit", 4, |s| s.params.mach_limit, |s, v| s.params.mach_limit = v)
             .describe("Lattice Mach number of the fastest free stream; sets the lattice time step")
             .min(0.0)
@@ -306,8 +358,18 @@ impl Slave for Flow {
             .unit("m")
             .min(0.0)
             .start(0.05),
+        V::real_parameter("cg_to_front_axle", 15, |s| s.params.cg_to_front_axle, |s, v| s.params.cg_to_front_axle = v)
+            .describe("Car: distance of the centre of gravity behind the front axle, as the Vehicle FMU's parameter (the moment reference)")
+            .unit("m")
+            .min(0.0)
+            .start(DESIGN_CG_TO_FRONT_AXLE),
+        V::real_parameter("cg_height", 16, |s| s.params.cg_height, |s, v| s.params.cg_height = v)
+            .describe("Car: height of the centre of gravity above the road, as the Vehicle FMU's parameter")
+            .unit("m")
+            .min(0.0)
+            .start(DESIGN_CG_HEIGHT),
         V::string_parameter("configuration", 0, |s| &s.params.configuration, |s, v| s.params.configuration = v.to_owned())
-            .describe("Geometry: beam (the study's square-beam rig)")
+            .describe("Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)")
             .start_string("beam"),
         V::string_parameter("output_dir", 1, |s| &s.params.output_dir, |s, v| s.params.output_dir = v.to_owned())
             .describe("Directory for flow-field pictures (PNG, vorticity) and VTK image data (empty: none)")
@@ -337,7 +399,7 @@ impl Slave for Flow {
             .unit("rad/s")
             .start(0.0),
         V::real_input("wing_angle", 106, |s| s.inputs.wing_angle, |s, v| s.inputs.wing_angle = v)
-            .describe("Wing angle relative to the body, positive leading edge down like pitch (0: zero position; no wing in the beam configuration)")
+            .describe("Wing angle relative to the body, positive leading edge down like pitch (0: zero position; the beam has no wing)")
             .unit("rad")
             .start(0.0),
         V::real_input("wing_rate", 107, |s| s.inputs.wing_rate, |s, v| s.inputs.wing_rate = v)
@@ -385,17 +447,22 @@ impl Slave for Flow {
             .unit("s"),
     ];
 
-    fn instantiate(_context: &InstantiateContext) -> Result<Self, SlaveError> {
+    fn instantiate(context: &InstantiateContext) -> Result<Self, SlaveError> {
+        let resources = match context.resource_dir {
+            Some(dir) => dir.to_owned(),
+            None => geometry::car::source_resources(),
+        };
         Ok(Flow {
             params: FlowParameters::default(),
             inputs: Kinematics::default(),
             simulation: None,
             writer: None,
+            resources,
         })
     }
 
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), SlaveError> {
-        let settings = self.params.settings(&self.inputs)?;
+        let settings = self.params.settings(&self.inputs, &self.resources)?;
         let writer = if self.params.output_dir.is_empty() {
             None
         } else {

@@ -18,18 +18,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::{Body, Shape};
 use crate::collision::Relaxation;
-use crate::geometry::{Configuration, Domain, Floor, Geometry, PartKind};
+use crate::geometry::{Domain, Floor, Geometry, PartKind};
 use crate::kinematics::{Kinematics, part_pose};
 use crate::lattice::{Cell, Lattice};
 use crate::sponge::Sponge;
 use crate::turbulence::InflowTurbulence;
 use crate::units::Scaling;
+use crate::wall_function::Road;
 
-/// What the solver needs besides the configuration's geometry (SI units).
+/// What the solver needs: the geometry and the numerical and physical settings (SI units).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlowSettings {
-    /// The geometry.
-    pub configuration: Configuration,
+    /// The parts and the domain around them.
+    pub geometry: Geometry,
     /// Grid spacing (m).
     pub resolution: f64,
     /// Air density (kg/m^3).
@@ -44,8 +45,6 @@ pub struct FlowSettings {
     pub fastest_speed: f64,
     /// Smagorinsky constant of the subgrid model.
     pub smagorinsky: f64,
-    /// The domain; `None` takes the configuration's default.
-    pub domain: Option<Domain>,
     /// Inflow turbulence: intensity (rms velocity over the speed, 0 for none) and integral
     /// length scale (m).
     pub turbulence: (f64, f64),
@@ -241,7 +240,6 @@ struct LatticePose {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct FlowSimulation {
     settings: FlowSettings,
-    geometry: Geometry,
     scaling: Scaling,
     lattice: Lattice,
     /// The reference point's design position on the lattice (cells).
@@ -267,11 +265,7 @@ impl FlowSimulation {
         start_time: f64,
     ) -> Result<Self, SettingsError> {
         check_settings(&settings)?;
-        let mut geometry = settings.configuration.geometry();
-        if let Some(domain) = settings.domain {
-            geometry.domain = domain;
-        }
-        let domain = geometry.domain;
+        let domain = settings.geometry.domain;
         check_domain(&domain)?;
         let dx = settings.resolution;
         let scaling = Scaling::from_mach_limit(
@@ -286,7 +280,6 @@ impl FlowSimulation {
         let reference = (domain.upstream / dx, 0.5 + domain.below / dx);
         let mut simulation = Self {
             settings,
-            geometry,
             scaling,
             lattice: Lattice::new(nx, ny, relaxation),
             reference,
@@ -296,10 +289,10 @@ impl FlowSimulation {
             loads: PartLoads::default(),
             turbulence: None,
         };
-        for index in 0..simulation.geometry.parts.len() {
+        for index in 0..simulation.settings.geometry.parts.len() {
             let body = simulation.lattice_body(index, &kinematics);
-            if !simulation.fits(body.position, body.shape.bounding_radius()) {
-                let part = &simulation.geometry.parts[index].name;
+            if !simulation.fits(&body.shape, body.position, body.angle) {
+                let part = &simulation.settings.geometry.parts[index].name;
                 return Err(SettingsError::PartOutside {
                     part: part.clone(),
                     heave: kinematics.heave,
@@ -319,19 +312,20 @@ impl FlowSimulation {
             }
         }
         simulation.set_far_field(&kinematics, start_time);
-        for index in 0..simulation.geometry.parts.len() {
+        for index in 0..simulation.settings.geometry.parts.len() {
             let body = simulation.lattice_body(index, &kinematics);
             simulation.lattice.add_body(body);
         }
         Ok(simulation)
     }
 
-    /// Whether a body of `radius` (cells) at `(x, y)` keeps three cells from every edge of
-    /// the lattice.
-    fn fits(&self, (x, y): (f64, f64), radius: f64) -> bool {
-        let reach = radius + 3.0;
+    /// Whether `shape` placed at `position` and turned by `angle` (cells, rad) leaves at
+    /// least one full row or column of fluid between itself and every boundary row or
+    /// column of the lattice.
+    fn fits(&self, shape: &Shape, position: (f64, f64), angle: f64) -> bool {
+        let (x0, x1, y0, y1) = shape.extent(position, angle);
         let (nx, ny) = (self.lattice.nx() as f64, self.lattice.ny() as f64);
-        x - reach >= 1.0 && y - reach >= 1.0 && x + reach <= nx - 2.0 && y + reach <= ny - 2.0
+        x0 >= 2.0 && y0 >= 2.0 && x1 <= nx - 3.0 && y1 <= ny - 3.0
     }
 
     /// Inlet (left), outlet with its sponge (right), floor and ceiling.
@@ -340,10 +334,8 @@ impl FlowSimulation {
         let lattice = &mut self.lattice;
         let (nx, ny) = (lattice.nx(), lattice.ny());
         for x in 0..nx {
-            match self.geometry.domain.floor {
-                Floor::FreeSlip => lattice.set_slip_wall(x, 0),
-                Floor::Road => lattice.set_wall(x, 0, (0.0, 0.0)),
-            }
+            // The road is a slip floor with a wall model ([`crate::wall_function`]).
+            lattice.set_slip_wall(x, 0);
             lattice.set_slip_wall(x, ny - 1);
         }
         for y in 1..ny - 1 {
@@ -373,10 +365,11 @@ impl FlowSimulation {
                 self.lattice.sponge_velocity = Some((u, 0.0));
             }
         }
-        if self.geometry.domain.floor == Floor::Road {
-            for x in 0..self.lattice.nx() {
-                self.lattice.set_wall_velocity(x, 0, (u, 0.0));
-            }
+        if self.settings.geometry.domain.floor == Floor::Road {
+            self.lattice.road = Some(Road {
+                velocity: u,
+                viscosity: self.lattice.relaxation.viscosity(),
+            });
         }
         // The frame accelerates forward at accel: the air feels -accel forward, which is
         // +accel along the lattice's backward-pointing x axis.
@@ -387,7 +380,7 @@ impl FlowSimulation {
     /// the parts at the start).
     fn lattice_body(&self, index: usize, k: &Kinematics) -> Body {
         let s = &self.scaling;
-        let vertices = self.geometry.parts[index]
+        let vertices = self.settings.geometry.parts[index]
             .outline
             .iter()
             .map(|&(x, z)| (-s.length(x), s.length(z)))
@@ -404,7 +397,7 @@ impl FlowSimulation {
 
     /// Where part `index` is and how it moves on the lattice for the kinematics `k`.
     fn lattice_pose(&self, index: usize, k: &Kinematics) -> LatticePose {
-        let pose = part_pose(&self.geometry.parts[index], k);
+        let pose = part_pose(&self.settings.geometry.parts[index], k);
         let s = &self.scaling;
         LatticePose {
             position: self.to_lattice(pose.pivot),
@@ -435,8 +428,17 @@ impl FlowSimulation {
             return Ok(());
         }
         self.check_reach(k)?;
-        for index in 0..self.geometry.parts.len() {
+        for index in 0..self.settings.geometry.parts.len() {
             let pose = self.lattice_pose(index, k);
+            let body = &self.lattice.bodies[index];
+            let unchanged = body.position == pose.position
+                && body.angle == pose.angle
+                && body.velocity == pose.velocity
+                && body.angular_velocity == pose.angular_velocity;
+            if unchanged {
+                // The body holds still while only the wing turns.
+                continue;
+            }
             self.lattice.move_body(
                 index,
                 pose.position,
@@ -516,11 +518,11 @@ impl FlowSimulation {
 
     /// Fails when a part would leave the lattice at the pose of `k`.
     fn check_reach(&self, k: &Kinematics) -> Result<(), FlowError> {
-        for index in 0..self.geometry.parts.len() {
-            let radius = self.lattice.bodies[index].shape.bounding_radius();
-            if !self.fits(self.lattice_pose(index, k).position, radius) {
+        for index in 0..self.settings.geometry.parts.len() {
+            let pose = self.lattice_pose(index, k);
+            if !self.fits(&self.lattice.bodies[index].shape, pose.position, pose.angle) {
                 return Err(FlowError::LeftDomain {
-                    part: self.geometry.parts[index].name.clone(),
+                    part: self.settings.geometry.parts[index].name.clone(),
                     time: self.time(),
                 });
             }
@@ -553,7 +555,7 @@ impl FlowSimulation {
         let s = &self.scaling;
         let reference = self.to_lattice((0.0, k.heave));
         let mut loads = PartLoads::default();
-        for (index, part) in self.geometry.parts.iter().enumerate() {
+        for (index, part) in self.settings.geometry.parts.iter().enumerate() {
             let (fx, fy, moment) = self.lattice.body_loads[index];
             let position = self.lattice.bodies[index].position;
             let (rx, ry) = (position.0 - reference.0, position.1 - reference.1);
@@ -622,7 +624,7 @@ impl FlowSimulation {
 
     /// The geometry with its domain.
     pub fn geometry(&self) -> &Geometry {
-        &self.geometry
+        &self.settings.geometry
     }
 }
 

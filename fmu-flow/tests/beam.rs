@@ -2,7 +2,7 @@
 //! does not depend on how the communication steps split the time, and parts that go where
 //! the kinematic inputs put them.
 
-use fmu_flow::geometry::{Configuration, Domain, Floor};
+use fmu_flow::geometry::{Domain, Floor, Geometry, beam};
 use fmu_flow::kinematics::Kinematics;
 use fmu_flow::simulation::{FlowError, FlowSettings, FlowSimulation};
 
@@ -12,7 +12,16 @@ const EDGE: f64 = 0.05;
 /// A coarse beam (10 cells per edge) in a small domain.
 fn settings() -> FlowSettings {
     FlowSettings {
-        configuration: Configuration::Beam,
+        geometry: Geometry {
+            domain: Domain {
+                upstream: 0.25,
+                downstream: 0.5,
+                below: 0.25,
+                above: 0.25,
+                floor: Floor::FreeSlip,
+            },
+            ..beam::geometry()
+        },
         resolution: 0.005,
         density: 1.225,
         viscosity: 1.5e-5,
@@ -20,13 +29,6 @@ fn settings() -> FlowSettings {
         mach_limit: 0.1,
         fastest_speed: SPEED,
         smagorinsky: 0.1,
-        domain: Some(Domain {
-            upstream: 0.25,
-            downstream: 0.5,
-            below: 0.25,
-            above: 0.25,
-            floor: Floor::FreeSlip,
-        }),
         turbulence: (0.0, EDGE),
     }
 }

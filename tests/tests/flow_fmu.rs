@@ -84,6 +84,56 @@ fn the_beam_feels_drag_and_saved_and_serialized_states_continue_bit_for_bit() {
 }
 
 #[test]
+fn the_car_reads_its_outlines_from_the_unpacked_resources_and_feels_drag() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let instance = instantiate(&fmu, "car");
+    assert_eq!(
+        instance.set_string(&[CONFIGURATION], &["car"]),
+        fmi2Status::OK
+    );
+    instance.set_reals(&[("resolution", 0.05), ("speed", 40.31)]);
+    instance.initialize(0.0, None);
+    for n in 0..4 {
+        assert_eq!(
+            instance.do_step(n as f64 * STEP, STEP),
+            fmi2Status::OK,
+            "{:#?}",
+            instance.log.records()
+        );
+    }
+    let [fx, fx_body, fx_wing] = instance.reals(&["Fx", "Fx_body", "Fx_wing"])[..] else {
+        unreachable!()
+    };
+    assert!(
+        fx < 0.0 && (fx - fx_body - fx_wing).abs() < 1e-9 * fx.abs(),
+        "{fx} {fx_body} {fx_wing}"
+    );
+}
+
+#[test]
+fn a_car_without_its_wing_file_fails_initialization_and_names_the_file() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let wing = fmu.dir.join("resources/geometry/wing.csv");
+    std::fs::remove_file(&wing).expect("the packaged wing outline");
+    let instance = instantiate(&fmu, "car");
+    assert_eq!(
+        instance.set_string(&[CONFIGURATION], &["car"]),
+        fmi2Status::OK
+    );
+    instance.set_reals(&[("resolution", 0.05), ("speed", 40.31)]);
+    assert_eq!(instance.setup(0.0, None), fmi2Status::OK);
+    assert_eq!(instance.enter_initialization(), fmi2Status::OK);
+    assert_eq!(instance.exit_initialization(), fmi2Status::ERROR);
+    assert!(
+        instance
+            .log
+            .contains(&format!("car geometry file {}", wing.display())),
+        "{:#?}",
+        instance.log.records()
+    );
+}
+
+#[test]
 fn an_unknown_configuration_fails_initialization_and_names_the_value() {
     let fmu = LoadedFmu::load(&flow_fmu());
     let instance = coarse(&fmu, "plane");
@@ -97,7 +147,7 @@ fn an_unknown_configuration_fails_initialization_and_names_the_value() {
     assert!(
         instance
             .log
-            .contains("configuration \"plane\" is not known (known: beam)"),
+            .contains("configuration \"plane\" is not known (known: beam, car)"),
         "{:#?}",
         instance.log.records()
     );

@@ -12,7 +12,9 @@
 //! - `bench master [--steps N]`: the master's overhead next to direct C-ABI calls and FMPy;
 //! - `bench flow [--steps N]`: lattice updates per second of the flow solver, 1 and 2 threads,
 //!   next to the memory-bandwidth limit measured in the same run;
-//! - `validate-flow`: the flow solver's benchmark cases on finer grids.
+//! - `validate-flow`: the flow solver's benchmark cases on finer grids;
+//! - `flow-grid [dx...]`: the car's loads at 40.31 m/s, wing at 0 and 50 degrees, on three
+//!   grids, and the 2D drag area behind the default effective width.
 
 mod package;
 mod python;
@@ -58,6 +60,22 @@ pub const TEST_FMUS: &[FmuCrate] = &[FmuCrate {
     model_description: "tests/fmu-fault-injector/modelDescription.xml",
 }];
 
+/// Runs an example of the flow crate in release, passing `args` on.
+fn flow_example(root: &Path, example: &str, args: &[String]) -> Result<()> {
+    let mut command = vec![
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "fmu-flow",
+        "--example",
+        example,
+        "--",
+    ];
+    command.extend(args.iter().map(String::as_str));
+    run(root, &cargo(), &command, &[])
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
@@ -71,23 +89,11 @@ fn main() -> Result<()> {
         Some("test") => test(&root, &args[1..]),
         Some("lint") => lint(&root),
         Some("bench") => bench(&root, &args[1..]),
-        Some("validate-flow") => run(
-            &root,
-            &cargo(),
-            &[
-                "run",
-                "--quiet",
-                "--release",
-                "-p",
-                "fmu-flow",
-                "--example",
-                "validate_flow",
-            ],
-            &[],
-        ),
+        Some("validate-flow") => flow_example(&root, "validate_flow", &args[1..]),
+        Some("flow-grid") => flow_example(&root, "flow_grid", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow>{}",
+                "usage: cargo xtask <fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()

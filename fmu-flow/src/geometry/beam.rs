@@ -10,6 +10,9 @@ use super::{Domain, Floor, Geometry, Part, PartKind};
 /// Edge length of the beam's square section (m).
 pub const EDGE: f64 = 0.05;
 
+/// The beam's length (m): the span its 2D loads per metre are multiplied by.
+pub const LENGTH: f64 = 0.54;
+
 /// The beam's section, centred on the reference point, and its default domain.
 pub fn geometry() -> Geometry {
     let half = 0.5 * EDGE;
@@ -28,5 +31,7 @@ pub fn geometry() -> Geometry {
             floor: Floor::FreeSlip,
         },
         reference_length: EDGE,
+        span: LENGTH,
+        resolution: EDGE / 20.0,
     }
 }

@@ -8,8 +8,10 @@
 //! `X = -x` and `Y = z`.
 
 pub mod beam;
+pub mod car;
 
 use std::fmt;
+use std::path::Path;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
@@ -42,7 +44,9 @@ pub struct Part {
 pub enum Floor {
     /// A free-slip far field (the beam in a wind tunnel's free stream).
     FreeSlip,
-    /// The road, moving backward at the car's speed in the car's frame.
+    /// The road, moving backward at the car's speed in the car's frame: a free-slip floor
+    /// whose wall model drags the air toward the road's speed
+    /// ([`crate::wall_function`]).
     Road,
 }
 
@@ -82,6 +86,11 @@ pub struct Geometry {
     pub domain: Domain,
     /// The length the configuration's coefficients and Reynolds number refer to (m).
     pub reference_length: f64,
+    /// The default span (m) the 2D loads per metre are multiplied by: the beam's length, the
+    /// car's effective width.
+    pub span: f64,
+    /// The default grid spacing (m).
+    pub resolution: f64,
 }
 
 /// The geometries the `configuration` parameter selects.
@@ -89,16 +98,25 @@ pub struct Geometry {
 pub enum Configuration {
     /// The study's square beam (50 mm section) in a wind tunnel's free stream.
     Beam,
+    /// The study's car (body with splitter, rear wing on a pivot) over the road.
+    Car,
 }
 
 impl Configuration {
     /// Every configuration's name, for messages.
-    pub const NAMES: &'static [&'static str] = &["beam"];
+    pub const NAMES: &'static [&'static str] = &["beam", "car"];
 
-    /// The configuration's parts and default domain.
-    pub fn geometry(self) -> Geometry {
+    /// The configuration's parts and default domain. The car reads its outlines from the
+    /// `resources` directory (the FMU's unpacked `resources/`) and is placed about its centre
+    /// of gravity `cg` (car-body frame: m, x forward from the front axle, z up from the road).
+    pub fn geometry(
+        self,
+        resources: &Path,
+        cg: (f64, f64),
+    ) -> Result<Geometry, car::GeometryError> {
         match self {
-            Configuration::Beam => beam::geometry(),
+            Configuration::Beam => Ok(beam::geometry()),
+            Configuration::Car => Ok(car::CarDesign::load(resources)?.geometry(cg)),
         }
     }
 }
@@ -107,6 +125,7 @@ impl fmt::Display for Configuration {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Configuration::Beam => "beam",
+            Configuration::Car => "car",
         })
     }
 }
@@ -122,6 +141,7 @@ impl FromStr for Configuration {
     fn from_str(name: &str) -> Result<Self, Self::Err> {
         match name.trim() {
             "beam" => Ok(Configuration::Beam),
+            "car" => Ok(Configuration::Car),
             other => Err(UnknownConfiguration(other.to_owned())),
         }
     }
@@ -134,10 +154,11 @@ mod tests {
     #[test]
     fn configurations_parse_by_name_and_unknown_names_are_named_in_the_error() {
         assert_eq!("beam".parse::<Configuration>(), Ok(Configuration::Beam));
+        assert_eq!(" car ".parse::<Configuration>(), Ok(Configuration::Car));
         let error = "plane".parse::<Configuration>().unwrap_err();
         assert_eq!(
             error.to_string(),
-            "configuration \"plane\" is not known (known: beam)"
+            "configuration \"plane\" is not known (known: beam, car)"
         );
     }
 }

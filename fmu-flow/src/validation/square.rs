@@ -1,6 +1,6 @@
 //! The square cylinder at Re 100 in uniform flow, through the Flow FMU's beam configuration.
 
-use crate::geometry::{Configuration, Domain, beam};
+use crate::geometry::{Domain, beam};
 use crate::kinematics::Kinematics;
 use crate::simulation::{FlowError, FlowSettings, FlowSimulation, SettingsError};
 
@@ -45,8 +45,12 @@ pub fn square_cylinder(
     record: f64,
 ) -> Result<SquareCylinderResult, CaseError> {
     let (edge, speed) = (beam::EDGE, 4.0);
+    let mut geometry = beam::geometry();
+    if let Some(domain) = domain {
+        geometry.domain = domain;
+    }
     let settings = FlowSettings {
-        configuration: Configuration::Beam,
+        geometry,
         resolution: edge / cells as f64,
         density: 1.225,
         viscosity: speed * edge / 100.0,
@@ -54,7 +58,6 @@ pub fn square_cylinder(
         mach_limit: mach,
         fastest_speed: speed,
         smagorinsky: 0.0,
-        domain,
         turbulence: (0.0, edge),
     };
     let stream = Kinematics {

@@ -1,0 +1,259 @@
+//! The study's car: the centre-plane profile of a small two-seater (the Honda CRX del Sol
+//! class) with a front splitter, and a rear wing on a pivot, read from the resource files
+//! `resources/geometry/{car.json, car-body.csv, wing.csv}` (their README gives the frame,
+//! the sources and the wing's zero position; `docs/car-profile.svg` draws them).
+//!
+//! The files are in the car-body frame: metres, x forward, z up, origin on the road below the
+//! front axle. [`CarDesign::geometry`] moves them to the reference point the FMU reports its
+//! moment about, the centre of gravity, which the Vehicle FMU shares as `cg_to_front_axle`
+//! and `cg_height`. The road is the domain's floor, `cg_height` below it.
+//!
+//! The 2D loads per metre are multiplied by an effective width (the `span` parameter). Its
+//! default, [`CarDesign::effective_width`], matches the 2D profile's drag to the reference
+//! car's published drag area (see `car.json`): `width = Cd A / (D' / q)`, with `D'` the 2D
+//! drag per metre at the design state and `q` the dynamic pressure.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::{Domain, Floor, Geometry, Part, PartKind};
+
+/// The default grid spacing (m): the finest at which a 6 s braking run takes about three
+/// minutes on two cores (`cargo xtask flow-grid` prints the wall time).
+pub const DEFAULT_RESOLUTION: f64 = 0.025;
+
+/// The car's resource files as the crate ships them (for tools and tests run from the
+/// source tree; the FMU reads its own unpacked `resources/`).
+pub fn source_resources() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
+}
+
+/// A resource file that could not be read or makes no sense.
+#[derive(Debug, thiserror::Error)]
+#[error("car geometry file {}: {reason}", file.display())]
+pub struct GeometryError {
+    /// The file.
+    pub file: PathBuf,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+/// The fields of `car.json` the solver uses.
+#[derive(Debug, Deserialize)]
+struct Metadata {
+    body: String,
+    wing: String,
+    wing_pivot: [f64; 2],
+    cg: [f64; 2],
+    length: f64,
+    drag_area_m2: f64,
+    effective_width_m: f64,
+}
+
+/// The car as its resource files describe it (car-body frame: m, x forward, z up, origin
+/// on the road below the front axle).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CarDesign {
+    /// The body's outline, splitter included (closed polygon, counter-clockwise).
+    pub body: Vec<(f64, f64)>,
+    /// The wing section at its zero position, relative to its pivot.
+    pub wing: Vec<(f64, f64)>,
+    /// The wing's pivot.
+    pub wing_pivot: (f64, f64),
+    /// The design centre of gravity (the Vehicle FMU's defaults).
+    pub design_cg: (f64, f64),
+    /// Overall length (m), the reference length of the car's coefficients.
+    pub length: f64,
+    /// The reference car's drag area Cd A (m^2), from public data (`car.json`).
+    pub drag_area: f64,
+    /// The default effective width (m) the 2D loads per metre are multiplied by.
+    pub effective_width: f64,
+}
+
+impl CarDesign {
+    /// Reads `geometry/car.json` and the outlines it names under `resources`.
+    pub fn load(resources: &Path) -> Result<Self, GeometryError> {
+        let directory = resources.join("geometry");
+        let metadata_file = directory.join("car.json");
+        let text = read(&metadata_file)?;
+        let metadata: Metadata = serde_json::from_str(&text).map_err(|e| GeometryError {
+            file: metadata_file.clone(),
+            reason: e.to_string(),
+        })?;
+        let positive = [
+            ("length", metadata.length),
+            ("drag_area_m2", metadata.drag_area_m2),
+            ("effective_width_m", metadata.effective_width_m),
+        ];
+        for (name, value) in positive {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(GeometryError {
+                    file: metadata_file,
+                    reason: format!("{name} = {value} must be positive"),
+                });
+            }
+        }
+        Ok(Self {
+            body: read_outline(&directory.join(&metadata.body))?,
+            wing: read_outline(&directory.join(&metadata.wing))?,
+            wing_pivot: (metadata.wing_pivot[0], metadata.wing_pivot[1]),
+            design_cg: (metadata.cg[0], metadata.cg[1]),
+            length: metadata.length,
+            drag_area: metadata.drag_area_m2,
+            effective_width: metadata.effective_width_m,
+        })
+    }
+
+    /// The parts about the centre of gravity at `cg` (car-body frame, m) and the default
+    /// domain: 6 m of air ahead of the CG (about one car length ahead of the nose), 10 m
+    /// behind it (two lengths of wake), the road `cg.1` below and a free-slip ceiling 5 m
+    /// above (4.5 car heights over the road, a blockage of 25 % with the wing).
+    pub fn geometry(&self, cg: (f64, f64)) -> Geometry {
+        let relative = |points: &[(f64, f64)], origin: (f64, f64)| {
+            points
+                .iter()
+                .map(|&(x, z)| (x - origin.0, z - origin.1))
+                .collect()
+        };
+        Geometry {
+            parts: vec![
+                Part {
+                    name: "body".into(),
+                    kind: PartKind::Body,
+                    pivot: (0.0, 0.0),
+                    outline: relative(&self.body, cg),
+                },
+                Part {
+                    name: "wing".into(),
+                    kind: PartKind::Wing,
+                    pivot: (self.wing_pivot.0 - cg.0, self.wing_pivot.1 - cg.1),
+                    outline: self.wing.clone(),
+                },
+            ],
+            domain: Domain {
+                upstream: 6.0,
+                downstream: 10.0,
+                below: cg.1,
+                above: 5.0,
+                floor: Floor::Road,
+            },
+            reference_length: self.length,
+            span: self.effective_width,
+            resolution: DEFAULT_RESOLUTION,
+        }
+    }
+
+    /// The area of the profile (body and wing, m^2): the air it displaces per metre.
+    pub fn profile_area(&self) -> f64 {
+        polygon_area(&self.body).abs() + polygon_area(&self.wing).abs()
+    }
+}
+
+/// The signed (shoelace) area of a closed polygon: positive when counter-clockwise.
+pub fn polygon_area(points: &[(f64, f64)]) -> f64 {
+    let n = points.len();
+    0.5 * (0..n)
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            a.0 * b.1 - b.0 * a.1
+        })
+        .sum::<f64>()
+}
+
+fn read(file: &Path) -> Result<String, GeometryError> {
+    std::fs::read_to_string(file).map_err(|e| GeometryError {
+        file: file.to_owned(),
+        reason: e.to_string(),
+    })
+}
+
+/// Reads an outline: header `x,z`, then one vertex per row (m).
+fn read_outline(file: &Path) -> Result<Vec<(f64, f64)>, GeometryError> {
+    let text = read(file)?;
+    let fail = |reason: String| GeometryError {
+        file: file.to_owned(),
+        reason,
+    };
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, header)) if header.trim() == "x,z" => {}
+        _ => return Err(fail("the first line must be the header x,z".into())),
+    }
+    let mut points = Vec::new();
+    for (index, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let parsed = line.split_once(',').and_then(|(x, z)| {
+            let (x, z) = (x.trim().parse::<f64>().ok()?, z.trim().parse::<f64>().ok()?);
+            (x.is_finite() && z.is_finite()).then_some((x, z))
+        });
+        match parsed {
+            Some(point) => points.push(point),
+            None => {
+                return Err(fail(format!(
+                    "line {}: \"{line}\" is not two finite numbers x,z",
+                    index + 1
+                )));
+            }
+        }
+    }
+    if points.len() < 3 {
+        return Err(fail(format!(
+            "an outline needs at least 3 vertices, found {}",
+            points.len()
+        )));
+    }
+    if polygon_area(&points).abs() < 1e-9 {
+        return Err(fail("the outline encloses no area".into()));
+    }
+    Ok(points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_car_loads_with_its_documented_dimensions() {
+        let car = CarDesign::load(&source_resources()).expect("the shipped car loads");
+        let (min_x, max_x) = car.body.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+            (lo.min(p.0), hi.max(p.0))
+        });
+        assert!(
+            (max_x - min_x - 4.005).abs() < 1e-3,
+            "length {}",
+            max_x - min_x
+        );
+        assert!(
+            (car.profile_area() - 3.260).abs() < 0.01,
+            "{}",
+            car.profile_area()
+        );
+        let geometry = car.geometry(car.design_cg);
+        assert_eq!(geometry.domain.floor, Floor::Road);
+        assert_eq!(geometry.domain.below, 0.48);
+        // The lowest point of the floor is the 0.14 m ground clearance above the road.
+        let lowest = geometry.parts[0]
+            .outline
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::MAX, f64::min);
+        assert!((lowest + 0.48 - 0.14).abs() < 1e-6, "{lowest}");
+    }
+
+    #[test]
+    fn a_broken_outline_names_its_file_and_line() {
+        let dir = std::env::temp_dir().join(format!("car-geometry-{}", std::process::id()));
+        let file = dir.join("wing.csv");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(&file, "x,z\n0,0\n1,0\n1,one\n").unwrap();
+        let error = read_outline(&file).unwrap_err().to_string();
+        assert!(
+            error.contains("wing.csv") && error.contains("line 4"),
+            "{error}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
