@@ -174,28 +174,29 @@ impl Body {
     }
 }
 
+/// The fraction `t` in [0, 1] at which the segment `a + t (b - a)` meets the edge from `p`
+/// to `q`, if it does (parallel segments never meet).
+pub fn segment_crossing(a: (f64, f64), b: (f64, f64), p: (f64, f64), q: (f64, f64)) -> Option<f64> {
+    let d = (b.0 - a.0, b.1 - a.1);
+    let e = (q.0 - p.0, q.1 - p.1);
+    let denominator = d.0 * e.1 - d.1 * e.0;
+    if denominator == 0.0 {
+        return None;
+    }
+    // a + t d = p + s e, solved with cross products.
+    let w = (p.0 - a.0, p.1 - a.1);
+    let t = (w.0 * e.1 - w.1 * e.0) / denominator;
+    let s = (w.0 * d.1 - w.1 * d.0) / denominator;
+    ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t)).then_some(t)
+}
+
 /// The smallest fraction `t` in [0, 1] at which the segment `a + t (b - a)` meets an edge of
 /// the closed polygon `vertices`, if any.
 fn first_edge_crossing(vertices: &[(f64, f64)], a: (f64, f64), b: (f64, f64)) -> Option<f64> {
-    let d = (b.0 - a.0, b.1 - a.1);
     let n = vertices.len();
-    let mut first: Option<f64> = None;
-    for i in 0..n {
-        let (p, q) = (vertices[i], vertices[(i + 1) % n]);
-        let e = (q.0 - p.0, q.1 - p.1);
-        let denominator = d.0 * e.1 - d.1 * e.0;
-        if denominator == 0.0 {
-            continue;
-        }
-        // a + t d = p + s e, solved with cross products.
-        let w = (p.0 - a.0, p.1 - a.1);
-        let t = (w.0 * e.1 - w.1 * e.0) / denominator;
-        let s = (w.0 * d.1 - w.1 * d.0) / denominator;
-        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) && first.is_none_or(|f| t < f) {
-            first = Some(t);
-        }
-    }
-    first
+    (0..n)
+        .filter_map(|i| segment_crossing(a, b, vertices[i], vertices[(i + 1) % n]))
+        .min_by(f64::total_cmp)
 }
 
 #[cfg(test)]

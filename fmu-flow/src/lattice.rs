@@ -49,7 +49,7 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::body::{Body, Shape};
+use crate::body::{Body, Shape, segment_crossing};
 use crate::collision::{
     Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, equilibrium, moving_wall_term,
     stress_part,
@@ -151,6 +151,10 @@ pub struct Lattice {
     /// Scratch list of one row's crossings of a polygon's edges.
     #[serde(skip)]
     row_crossings: Vec<f64>,
+    /// Whether each cell has a link into a body (a function of `links`, rebuilt with the
+    /// runs after a restore).
+    #[serde(skip)]
+    linked: Vec<bool>,
 }
 
 impl Lattice {
@@ -180,6 +184,7 @@ impl Lattice {
             spare_runs: Vec::new(),
             placed_outline: Vec::new(),
             row_crossings: Vec::new(),
+            linked: vec![false; cells],
         }
     }
 
@@ -208,7 +213,7 @@ impl Lattice {
     /// Marks the fluid cells body `index` covers and rebuilds its links, scanning only the
     /// body's bounding box (two cells of margin for the links).
     fn place_body(&mut self, index: usize) {
-        let (nx, ny) = (self.nx, self.ny);
+        let nx = self.nx;
         let (xs, ys) = self.bounding_box(index);
         let body = &self.bodies[index];
         let marker = Cell::Body(index as u16);
@@ -255,6 +260,18 @@ impl Lattice {
         let cells = &self.cells;
         self.links
             .retain(|&(cell, _), link| link.body as usize != index && cells[cell] == Cell::Fluid);
+        if let Shape::Polygon { .. } = self.bodies[index].shape {
+            self.link_polygon(index);
+        } else {
+            self.link_into_bodies(xs.clone(), ys.clone());
+        }
+        self.mark_linked(xs, ys);
+    }
+
+    /// Links every fluid node of `xs` x `ys` next to a body cell (of any body: a node this
+    /// body uncovered may touch another) to that body.
+    fn link_into_bodies(&mut self, xs: std::ops::Range<usize>, ys: std::ops::Range<usize>) {
+        let (nx, ny) = (self.nx, self.ny);
         for y in ys {
             for x in xs.clone() {
                 if self.cells[y * nx + x] != Cell::Fluid {
@@ -262,26 +279,103 @@ impl Lattice {
                 }
                 for (p, &(cx, cy)) in VELOCITIES.iter().enumerate().skip(1) {
                     let (sx, sy) = (wrap(x, -cx, nx), wrap(y, -cy, ny));
-                    // Links into any body: a node this body uncovered may touch another.
                     let Cell::Body(other) = self.cells[sy * nx + sx] else {
                         continue;
                     };
-                    let body = &self.bodies[other as usize];
                     let from = (x as f64, y as f64);
                     let to = (x as f64 - cx as f64, y as f64 - cy as f64);
-                    let fraction = body.crossing(from, to);
-                    let point = (
-                        from.0 + fraction * (to.0 - from.0),
-                        from.1 + fraction * (to.1 - from.1),
-                    );
-                    let link = Link {
-                        fraction,
-                        velocity: body.velocity_at(point),
-                        point,
-                        body: other,
-                    };
-                    self.links.insert((y * nx + x, p), link);
+                    let fraction = self.bodies[other as usize].crossing(from, to);
+                    self.insert_link(y * nx + x, p, other as usize, from, to, fraction);
                 }
+            }
+        }
+    }
+
+    /// Links every fluid node whose link toward a neighbour crosses the outline of polygon
+    /// `index`, at the first crossing: the links into its cells, and also those that cross a
+    /// part thinner than a cell (a wing's trailing edge, a splitter) between two fluid nodes,
+    /// which plain streaming would let the flow pass through. Each edge is tested only
+    /// against the links of the nodes around it.
+    fn link_polygon(&mut self, index: usize) {
+        let (nx, ny) = (self.nx, self.ny);
+        let mut placed = std::mem::take(&mut self.placed_outline);
+        self.bodies[index].placed_vertices(&mut placed);
+        let n = placed.len();
+        for i in 0..n {
+            let (a, b) = (placed[i], placed[(i + 1) % n]);
+            let cells_around = |lo: f64, hi: f64, len: usize| {
+                let first = (lo.floor() - 1.0).max(0.0) as usize;
+                let end = ((hi.ceil() + 2.0).max(0.0) as usize).min(len);
+                first..end
+            };
+            let ys = cells_around(a.1.min(b.1), a.1.max(b.1), ny);
+            for y in ys {
+                for x in cells_around(a.0.min(b.0), a.0.max(b.0), nx) {
+                    if self.cells[y * nx + x] != Cell::Fluid {
+                        continue;
+                    }
+                    for (p, &(cx, cy)) in VELOCITIES.iter().enumerate().skip(1) {
+                        let from = (x as f64, y as f64);
+                        let to = (x as f64 - cx as f64, y as f64 - cy as f64);
+                        let Some(fraction) = segment_crossing(from, to, a, b) else {
+                            continue;
+                        };
+                        let nearer = match self.links.get(&(y * nx + x, p)) {
+                            Some(link) => fraction < link.fraction,
+                            None => true,
+                        };
+                        if nearer {
+                            self.insert_link(y * nx + x, p, index, from, to, fraction.max(1e-6));
+                        }
+                    }
+                }
+            }
+        }
+        self.placed_outline = placed;
+    }
+
+    /// Stores the link of fluid node `cell` in direction `p` into body `body`, cut at
+    /// `fraction` of the segment `from` -> `to`.
+    fn insert_link(
+        &mut self,
+        cell: usize,
+        p: usize,
+        body: usize,
+        from: (f64, f64),
+        to: (f64, f64),
+        fraction: f64,
+    ) {
+        let point = (
+            from.0 + fraction * (to.0 - from.0),
+            from.1 + fraction * (to.1 - from.1),
+        );
+        let link = Link {
+            fraction,
+            velocity: self.bodies[body].velocity_at(point),
+            point,
+            body: body as u16,
+        };
+        self.links.insert((cell, p), link);
+    }
+
+    /// Recomputes which cells of `xs` x `ys` have links (the general path checks their
+    /// links before streaming from a fluid neighbour).
+    fn mark_linked(&mut self, xs: std::ops::Range<usize>, ys: std::ops::Range<usize>) {
+        let nx = self.nx;
+        if self.linked.len() != self.cells.len() {
+            self.linked = vec![false; self.cells.len()];
+            for &(cell, _) in self.links.keys() {
+                self.linked[cell] = true;
+            }
+            return;
+        }
+        for y in ys.clone() {
+            self.linked[y * nx + xs.start..y * nx + xs.end].fill(false);
+        }
+        let (first, last) = (ys.start * nx, ys.end * nx);
+        for &(cell, _) in self.links.range((first, 0)..(last, 0)).map(|(key, _)| key) {
+            if xs.contains(&(cell % nx)) {
+                self.linked[cell] = true;
             }
         }
     }
@@ -453,6 +547,7 @@ impl Lattice {
             source: &self.populations,
             cells: &self.cells,
             links: &self.links,
+            linked: &self.linked,
             nx,
             ny: self.ny,
             relaxation: self.relaxation,
@@ -497,6 +592,10 @@ impl Lattice {
 
     /// Recomputes the interior runs of every row.
     fn rebuild_all_runs(&mut self) {
+        self.linked = vec![false; self.cells.len()];
+        for &(cell, _) in self.links.keys() {
+            self.linked[cell] = true;
+        }
         self.runs.resize_with(self.ny, Vec::new);
         for y in 0..self.ny {
             self.runs[y].clear();
@@ -540,8 +639,10 @@ impl Lattice {
         let row = |y: usize| &self.cells[y * nx..(y + 1) * nx];
         let (below, here, above) = (row((y + ny - 1) % ny), row(y), row((y + 1) % ny));
         let open = |cell: &Cell| matches!(cell, Cell::Fluid | Cell::Inlet | Cell::Outlet);
+        let linked = &self.linked[y * nx..(y + 1) * nx];
         let interior = |x: usize| {
             here[x] == Cell::Fluid
+                && !linked[x]
                 && open(&here[x - 1])
                 && open(&here[x + 1])
                 && below[x - 1..=x + 1].iter().all(open)
@@ -712,6 +813,7 @@ struct StepContext<'a> {
     source: &'a [f32],
     cells: &'a [Cell],
     links: &'a BTreeMap<(usize, usize), Link>,
+    linked: &'a [bool],
     nx: usize,
     ny: usize,
     relaxation: Relaxation,
@@ -768,10 +870,15 @@ impl StepContext<'_> {
         let left = if x == 0 { nx - 1 } else { x - 1 };
         let right = if x + 1 == nx { 0 } else { x + 1 };
         let columns = [right, x, left];
+        let linked = self.linked[y * nx + x];
         std::array::from_fn(|q| {
             let (cx, cy) = VELOCITIES[q];
             let sx = columns[(cx + 1) as usize];
             let sy = rows[(cy + 1) as usize];
+            if linked && self.links.contains_key(&(y * nx + x, q)) {
+                // Also across a part too thin to hold a cell between two fluid nodes.
+                return bounce_from_body(source, cells, self.links, nx, ny, x, y, q);
+            }
             match cells[sy * nx + sx] {
                 Cell::Fluid | Cell::Inlet | Cell::Outlet => {
                     source[(sy * 9 + q) * nx + sx] as f64 + WEIGHTS[q]
@@ -848,6 +955,33 @@ fn bounce_from_body(
 mod tests {
     use super::*;
     use crate::body::Shape;
+
+    #[test]
+    fn a_plate_thinner_than_a_cell_still_blocks_the_flow() {
+        let relaxation = Relaxation {
+            tau: 0.6,
+            smagorinsky: 0.0,
+        };
+        let (u, height) = (0.05, 12.0);
+        let mut lattice = Lattice::new(80, 40, relaxation);
+        for y in 0..40 {
+            for x in 0..80 {
+                lattice.set_equilibrium(x, y, 1.0, u, 0.0);
+            }
+        }
+        // 0.3 cells thick between the columns 20 and 21: it covers no node.
+        let plate = vec![(-0.15, -6.0), (0.15, -6.0), (0.15, 6.0), (-0.15, 6.0)];
+        lattice.add_body(Body::at(Shape::Polygon { vertices: plate }, (20.5, 20.5)));
+        assert!((0..80 * 40).all(|c| lattice.cells[c] == Cell::Fluid));
+        for _ in 0..200 {
+            lattice.step();
+        }
+        let drag = lattice.body_loads[0].0 / (0.5 * u * u * height);
+        assert!(drag > 1.0, "drag coefficient {drag}");
+        // Nothing streams through: the velocity just behind the plate's middle is reversed
+        // or nearly stopped.
+        assert!(lattice.moments(21, 20).ux < 0.2 * u, "{:?}", lattice.moments(21, 20));
+    }
 
     #[test]
     fn a_turned_concave_polygon_covers_exactly_the_cells_it_contains() {

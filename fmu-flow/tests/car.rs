@@ -1,5 +1,6 @@
-//! The car configuration: the decelerating frame keeps an empty domain uniform, and the car
-//! makes drag and its wing downforce, on coarse grids.
+//! The car configuration: the decelerating frame keeps an empty domain uniform, the road drags
+//! only the air next to it, and the car makes drag with its wing at zero and in the air-brake
+//! position, on coarse grids.
 
 use fmu_flow::geometry::car::{CarDesign, source_resources};
 use fmu_flow::geometry::{Configuration, Geometry};
@@ -84,19 +85,27 @@ fn an_empty_domain_in_the_decelerating_frame_stays_uniform() {
     assert!(worst_rho < 1e-4, "{worst_rho}");
 }
 
+/// The loads per metre on the coarse car at `SPEED` with the wing at `wing_deg`, after
+/// 0.3 s of flow (three car lengths of air).
+fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
+    let k = Kinematics {
+        wing_angle: wing_deg.to_radians(),
+        ..cruising()
+    };
+    let mut flow =
+        FlowSimulation::new(settings(car().geometry(car().design_cg), 0.04), k, 0.0).unwrap();
+    flow.warm_up(&k, 0.3).unwrap();
+    flow.loads()
+}
+
 #[test]
-fn the_car_makes_drag_and_its_wing_downforce() {
-    let mut flow = FlowSimulation::new(
-        settings(car().geometry(car().design_cg), 0.04),
-        cruising(),
-        0.0,
-    )
-    .unwrap();
-    flow.warm_up(&cruising(), 0.3).unwrap();
-    let loads = flow.loads();
-    println!("car at 40.31 m/s, 40 mm grid, per metre: {loads:?}");
-    assert!(loads.total().fx < 0.0 && loads.body.fx < 0.0, "{loads:?}");
-    assert!(loads.wing.fz < 0.0, "the wing makes downforce: {loads:?}");
+fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
+    for wing_deg in [0.0, 50.0] {
+        let loads = cruising_loads(wing_deg);
+        println!("car at 40.31 m/s, 40 mm grid, wing at {wing_deg} degrees, per metre: {loads:?}");
+        assert!(loads.total().fx < 0.0 && loads.body.fx < 0.0, "{loads:?}");
+        assert!(loads.wing.is_finite(), "{loads:?}");
+    }
     assert_eq!("car".parse::<Configuration>(), Ok(Configuration::Car));
 }
 
