@@ -98,6 +98,9 @@
     <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)" causality="parameter" variability="fixed">
       <String start="beam"/>
     </ScalarVariable>
+    <ScalarVariable name="cache_dir" valueReference="2" description="Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
     <ScalarVariable name="output_dir" valueReference="1" description="Directory for flow-field pictures (PNG, vorticity) and VTK image data (empty: none)" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
@@ -158,7 +161,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
       <Unknown index="30" dependencies="" dependenciesKind=""/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
@@ -167,9 +169,9 @@
       <Unknown index="34" dependencies="" dependenciesKind=""/>
       <Unknown index="35" dependencies="" dependenciesKind=""/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
+      <Unknown index="37" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
@@ -178,6 +180,7 @@
       <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
+      <Unknown index="37"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,10 +14,14 @@
 //!
 //! Two cases: a cylinder towed through fluid at rest (the case of the figures), and
 //! the same cylinder heaving across a free stream of 0.05, as the Flow FMU runs its parts.
-//! Fluid at rest is the slow one: round-off of the f64 path on the periodic seam leaves
-//! deviations near 1e-17 in the resting fluid, and the products of three of them in the f32
-//! kernel are subnormal numbers, which the CPU handles in slow microcode; a stream keeps
-//! every deviation far from that range.
+//! Fluid at rest used to be the slow one: the decaying edge of the towed cylinder's sound
+//! waves made subnormal numbers, which the kernel now flushes (`kernel::FLUSH_BELOW`).
+//!
+//! The development machines are virtual and share their host: one run's figures scatter by
+//! a factor of up to two. Each case is therefore timed in blocks of ten steps, and the table
+//! gives the best block (the machine's capability: noise only ever slows a block down) and
+//! the median; the triad, likewise, is the best of six passes, so best is compared with
+//! best.
 //!
 //! Usage: throughput [--steps N] (default 100 steps per thread count).
 
@@ -48,8 +52,15 @@ fn main() {
     );
     println!("kernel traffic: {bytes_per_update} B per cell update");
     println!(
-        "{:>8} {:>20} {:>10} {:>14} {:>16} {:>12}",
-        "threads", "case", "MLUPS", "triad GB/s", "limit MLUPS", "of limit"
+        "{:>8} {:>20} {:>12} {:>12} {:>11} {:>12} {:>9} {:>9}",
+        "threads",
+        "case",
+        "MLUPS best",
+        "MLUPS median",
+        "triad GB/s",
+        "limit MLUPS",
+        "best %",
+        "median %"
     );
     for threads in [1, 2] {
         let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
@@ -67,23 +78,28 @@ fn main() {
             )
         });
         let limit = bandwidth / bytes_per_update / 1e6;
-        for (case, mlups) in [
+        for (case, (best, median)) in [
             ("towed, fluid at rest", at_rest),
             ("heaving in a stream", in_stream),
         ] {
             println!(
-                "{threads:>8} {case:>20} {mlups:>10.1} {:>14.2} {limit:>16.1} {:>11.1}%",
+                "{threads:>8} {case:>20} {best:>12.1} {median:>12.1} {:>11.2} {limit:>12.1} {:>8.1}% {:>8.1}%",
                 bandwidth / 1e9,
-                100.0 * mlups / limit
+                100.0 * best / limit,
+                100.0 * median / limit
             );
         }
     }
 }
 
-/// MLUPS of `steps` production steps (after two untimed ones) with a cylinder of radius 50
-/// moved every step: towed across fluid at rest at 0.05 when `stream` is 0, else heaving
-/// across at 0.01 in a periodic stream of `stream` (lattice units).
-fn lattice_mlups(steps: usize, stream: f64) -> f64 {
+/// Steps per timed block.
+const BLOCK: usize = 10;
+
+/// The best and the median MLUPS over blocks of [`BLOCK`] production steps (`steps` in all,
+/// after two untimed ones) with a cylinder of radius 50 moved every step: towed across fluid
+/// at rest at 0.05 when `stream` is 0, else heaving across at 0.01 in a periodic stream of
+/// `stream` (lattice units).
+fn lattice_mlups(steps: usize, stream: f64) -> (f64, f64) {
     let mut lattice = Lattice::new(
         SIDE,
         SIDE,
@@ -113,18 +129,25 @@ fn lattice_mlups(steps: usize, stream: f64) -> f64 {
     // step.
     lattice.step();
     lattice.step();
-    let began = Instant::now();
-    for n in 1..=steps {
-        lattice.step();
-        let position = (
-            start.0 + velocity.0 * n as f64,
-            start.1 + velocity.1 * n as f64,
-        );
-        lattice.move_body(0, position, 0.0, velocity, 0.0);
+    let mut rates = Vec::new();
+    let mut n = 0;
+    for _ in 0..steps.div_ceil(BLOCK) {
+        let began = Instant::now();
+        for _ in 0..BLOCK {
+            n += 1;
+            lattice.step();
+            let position = (
+                start.0 + velocity.0 * n as f64,
+                start.1 + velocity.1 * n as f64,
+            );
+            lattice.move_body(0, position, 0.0, velocity, 0.0);
+        }
+        let seconds = began.elapsed().as_secs_f64();
+        rates.push((SIDE * SIDE * BLOCK) as f64 / seconds / 1e6);
     }
-    let seconds = began.elapsed().as_secs_f64();
     std::hint::black_box(&lattice.body_loads);
-    (SIDE * SIDE * steps) as f64 / seconds / 1e6
+    rates.sort_by(f64::total_cmp);
+    (rates[rates.len() - 1], rates[rates.len() / 2])
 }
 
 /// Bytes per second of the triad `a = b + s c` on f32 arrays of 32 M elements (128 MB each,

@@ -38,6 +38,27 @@ const W_REST: f32 = 4.0 / 9.0;
 const W_AXIS: f32 = 1.0 / 9.0;
 const W_DIAGONAL: f32 = 1.0 / 36.0;
 
+/// Deviations smaller than this are stored as zero.
+///
+/// At the decaying edge of a sound wave running into fluid at rest the deviations pass
+/// through every magnitude, and the products of two or three of them in the collision (the
+/// stress, the third-order terms) fall below `f32`'s smallest normal number, 1.2e-38. x86
+/// CPUs compute with such subnormal numbers in microcode, about a hundred times slower, and
+/// one in a vector slows the whole vector. Below 1e-12, a deviation is a part in 10^11 of
+/// its population, far below what the population itself could carry in `f32`; flushing it
+/// keeps every product of three normal.
+pub(crate) const FLUSH_BELOW: f32 = 1e-12;
+
+/// `value`, or zero when it is smaller than [`FLUSH_BELOW`].
+#[inline(always)]
+pub(crate) fn flush_tiny(value: f32) -> f32 {
+    if value.abs() < FLUSH_BELOW {
+        0.0
+    } else {
+        value
+    }
+}
+
 /// The collision settings of one step in `f32`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Params {
@@ -184,7 +205,7 @@ fn collide_chunk<const SMAGORINSKY: bool, const FORCED: bool>(
         let d = std::array::from_fn(|q| f[q][i]);
         let (values, cell_moments) = collide_cell::<SMAGORINSKY, FORCED>(d, params);
         for (direction, value) in post.iter_mut().zip(values) {
-            direction[i] = value;
+            direction[i] = flush_tiny(value);
         }
         for (moment, value) in moments.iter_mut().zip(cell_moments) {
             moment[i] = value;

@@ -54,7 +54,7 @@ use crate::collision::{
     Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, equilibrium, moving_wall_term,
     stress_part,
 };
-use crate::kernel::{Params, RowOut, run_kernel};
+use crate::kernel::{Params, RowOut, flush_tiny, run_kernel};
 use crate::sponge::Sponge;
 use crate::wall_function::Road;
 
@@ -852,7 +852,7 @@ impl StepContext<'_> {
             };
             let (post, moments) = collide(&f, self.relaxation, force);
             for (q, value) in post.iter().enumerate() {
-                out.populations[q * nx + x] = (value - WEIGHTS[q]) as f32;
+                out.populations[q * nx + x] = flush_tiny((value - WEIGHTS[q]) as f32);
             }
             out.rho[x] = moments.rho as f32;
             out.ux[x] = moments.ux as f32;
@@ -980,7 +980,11 @@ mod tests {
         assert!(drag > 1.0, "drag coefficient {drag}");
         // Nothing streams through: the velocity just behind the plate's middle is reversed
         // or nearly stopped.
-        assert!(lattice.moments(21, 20).ux < 0.2 * u, "{:?}", lattice.moments(21, 20));
+        assert!(
+            lattice.moments(21, 20).ux < 0.2 * u,
+            "{:?}",
+            lattice.moments(21, 20)
+        );
     }
 
     #[test]

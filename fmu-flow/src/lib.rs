@@ -27,6 +27,7 @@ pub mod turbulence;
 pub mod units;
 pub mod validation;
 pub mod wall_function;
+pub mod warmup_cache;
 
 use std::path::{Path, PathBuf};
 
@@ -74,6 +75,9 @@ pub struct FlowParameters {
     pub warmup_time: f64,
     /// Where flow-field pictures and VTK files go (empty: nowhere).
     pub output_dir: String,
+    /// Where warmed-up flows are cached (empty: the user's cache directory; `off`: no
+    /// cache).
+    pub cache_dir: String,
     /// Interval between flow-field outputs (s).
     pub output_interval: f64,
     /// Inflow turbulence intensity (rms velocity over the speed; 0: steady inflow).
@@ -104,6 +108,7 @@ impl Default for FlowParameters {
             domain_above: 0.0,
             warmup_time: 0.0,
             output_dir: String::new(),
+            cache_dir: String::new(),
             output_interval: 0.05,
             turbulence_intensity: 0.0,
             turbulence_length: 0.05,
@@ -231,6 +236,15 @@ pub struct Flow {
 }
 
 impl Flow {
+    /// The warm-up cache the `cache_dir` parameter selects, if any.
+    fn warmup_cache(&self) -> Option<warmup_cache::WarmupCache> {
+        match self.params.cache_dir.trim() {
+            "off" => None,
+            "" => warmup_cache::WarmupCache::default_dir().map(warmup_cache::WarmupCache::new),
+            dir => Some(warmup_cache::WarmupCache::new(dir)),
+        }
+    }
+
     fn loads(&self, pick: fn(&simulation::PartLoads) -> Loads) -> Loads {
         self.simulation
             .as_ref()
@@ -371,6 +385,9 @@ impl Slave for Flow {
         V::string_parameter("configuration", 0, |s| &s.params.configuration, |s, v| s.params.configuration = v.to_owned())
             .describe("Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)")
             .start_string("beam"),
+        V::string_parameter("cache_dir", 2, |s| &s.params.cache_dir, |s, v| s.params.cache_dir = v.to_owned())
+            .describe("Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)")
+            .start_string(""),
         V::string_parameter("output_dir", 1, |s| &s.params.output_dir, |s, v| s.params.output_dir = v.to_owned())
             .describe("Directory for flow-field pictures (PNG, vorticity) and VTK image data (empty: none)")
             .start_string(""),
@@ -477,8 +494,17 @@ impl Slave for Flow {
                 .map_err(|e| SlaveError::new(format!("output_dir: {e}")))?;
             Some(writer)
         };
-        let mut simulation = FlowSimulation::new(settings, self.inputs, start_time)
-            .map_err(|e| SlaveError::new(e.to_string()))?;
+        let warmup_time = self.params.warmup_time;
+        let cache = self.warmup_cache().filter(|_| warmup_time > 0.0);
+        let cached = cache
+            .as_ref()
+            .and_then(|c| c.load(&settings, &self.inputs, start_time, warmup_time));
+        let from_cache = cached.is_some();
+        let mut simulation = match cached {
+            Some(simulation) => simulation,
+            None => FlowSimulation::new(settings.clone(), self.inputs, start_time)
+                .map_err(|e| SlaveError::new(e.to_string()))?,
+        };
         let scaling = simulation.scaling();
         let lattice = simulation.lattice();
         let tau = lattice.relaxation.tau;
@@ -496,9 +522,31 @@ impl Slave for Flow {
                 tau - 0.5
             ));
         }
-        simulation
-            .warm_up(&self.inputs, self.params.warmup_time)
-            .map_err(|e| SlaveError::new(e.to_string()))?;
+        if from_cache {
+            log.event(&format!(
+                "warm-up of {warmup_time} s read from the cache in {}",
+                cache
+                    .as_ref()
+                    .map(|c| c.dir().display().to_string())
+                    .unwrap_or_default()
+            ));
+        } else {
+            simulation
+                .warm_up(&self.inputs, warmup_time)
+                .map_err(|e| SlaveError::new(e.to_string()))?;
+            if let Some(cache) = &cache {
+                match cache.store(
+                    &settings,
+                    &self.inputs,
+                    start_time,
+                    warmup_time,
+                    &simulation,
+                ) {
+                    Ok(file) => log.event(&format!("warm-up cached in {}", file.display())),
+                    Err(error) => log.warning(&format!("{error}; the warm-up is not cached")),
+                }
+            }
+        }
         self.writer = writer;
         self.simulation = Some(simulation);
         self.write_fields(start_time, log);

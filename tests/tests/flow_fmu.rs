@@ -14,6 +14,7 @@ const STEP: f64 = 0.005;
 /// String value references of the Flow FMU.
 const CONFIGURATION: u32 = 0;
 const OUTPUT_DIR: u32 = 1;
+const CACHE_DIR: u32 = 2;
 
 /// A coarse beam (5 cells per edge) in a small domain, not yet initialized.
 fn coarse<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
@@ -108,6 +109,32 @@ fn the_car_reads_its_outlines_from_the_unpacked_resources_and_feels_drag() {
         fx < 0.0 && (fx - fx_body - fx_wing).abs() < 1e-9 * fx.abs(),
         "{fx} {fx_body} {fx_wing}"
     );
+}
+
+#[test]
+fn a_rerun_reads_the_warmed_up_flow_from_the_cache_and_continues_bit_for_bit() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let cache = tempfile::tempdir().expect("a temporary directory");
+    let dir = cache.path().to_str().expect("a UTF-8 path");
+    let run = |name: &str| {
+        let instance = coarse(&fmu, name);
+        assert_eq!(instance.set_string(&[CACHE_DIR], &[dir]), fmi2Status::OK);
+        instance.set_reals(&[("warmup_time", 0.02)]);
+        instance.initialize(0.0, None);
+        bits(&instance, 0..5)
+    };
+    let first = run("first");
+    let entries = || std::fs::read_dir(cache.path()).unwrap().count();
+    assert_eq!(entries(), 1, "the first run stores its warm-up");
+    let second = run("second");
+    assert_eq!(entries(), 1, "the second run finds it");
+    assert_eq!(first, second, "and continues as the first did");
+    // A changed parameter is another flow.
+    let instance = coarse(&fmu, "other");
+    assert_eq!(instance.set_string(&[CACHE_DIR], &[dir]), fmi2Status::OK);
+    instance.set_reals(&[("warmup_time", 0.02), ("speed", 3.0)]);
+    instance.initialize(0.0, None);
+    assert_eq!(entries(), 2);
 }
 
 #[test]
