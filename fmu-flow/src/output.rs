@@ -1,4 +1,5 @@
-//! Flow-field output: vorticity pictures (PNG) and VTK image data (`.vti`, for ParaView).
+//! Flow-field output: vorticity and speed pictures (PNG) and VTK image data (`.vti`, for
+//! ParaView).
 //!
 //! Both show the lattice as the solver sees it: the flow runs left to right, the parts face
 //! left, y is up. Vorticity is counter-clockwise positive in that picture (1/s); velocities
@@ -60,7 +61,8 @@ impl FieldWriter {
         })
     }
 
-    /// Writes `flow-NNNNN.png` and `flow-NNNNN.vti` if `time` (s) has reached the next
+    /// Writes `flow-NNNNN.png` (vorticity), `flow-NNNNN-speed.png` (velocity magnitude, up to
+    /// 1.5 times the reference speed) and `flow-NNNNN.vti` if `time` (s) has reached the next
     /// output time; returns the paths written.
     pub fn maybe_write(
         &mut self,
@@ -78,13 +80,15 @@ impl FieldWriter {
         let stem = format!("flow-{:05}", self.index);
         let fields = Fields::of(lattice, scaling);
         let png = self.directory.join(format!("{stem}.png"));
-        let limit = 5.0 * reference_speed.abs().max(1e-6) / reference_length;
-        write_vorticity_png(&png, &fields, limit)?;
+        let speed = reference_speed.abs().max(1e-6);
+        write_vorticity_png(&png, &fields, 5.0 * speed / reference_length)?;
+        let speed_png = self.directory.join(format!("{stem}-speed.png"));
+        write_speed_png(&speed_png, &fields, 1.5 * speed)?;
         let vti = self.directory.join(format!("{stem}.vti"));
         write_vti(&vti, &fields, scaling, time)?;
         self.index += 1;
         self.slot = reached as u64 + 1;
-        Ok(vec![png, vti])
+        Ok(vec![png, speed_png, vti])
     }
 }
 
@@ -199,6 +203,39 @@ fn diverging(value: f32, limit: f64) -> [u8; 3] {
 /// Writes the vorticity as an RGB PNG, one pixel per cell, top row first, colours saturating
 /// at `limit` (1/s); solid cells grey.
 pub fn write_vorticity_png(path: &Path, fields: &Fields, limit: f64) -> Result<(), OutputError> {
+    write_field_png(path, fields, |c| diverging(fields.vorticity[c], limit))
+}
+
+/// A dark-blue, teal, yellow ramp for `value` in `[0, limit]`.
+fn sequential(value: f64, limit: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 4] = [
+        [20.0, 20.0, 80.0],
+        [30.0, 120.0, 160.0],
+        [120.0, 200.0, 110.0],
+        [250.0, 230.0, 60.0],
+    ];
+    let t = (value / limit).clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - i as f64;
+    std::array::from_fn(|k| (STOPS[i][k] + f * (STOPS[i + 1][k] - STOPS[i][k])).round() as u8)
+}
+
+/// Writes the speed (velocity magnitude in the moving frame) as an RGB PNG, one pixel per
+/// cell, top row first, from dark blue at rest to yellow at `limit` (m/s); solid cells grey.
+pub fn write_speed_png(path: &Path, fields: &Fields, limit: f64) -> Result<(), OutputError> {
+    write_field_png(path, fields, |c| {
+        let (u, v) = fields.velocity[c];
+        sequential((u as f64).hypot(v as f64), limit)
+    })
+}
+
+/// Writes one pixel per cell, top row first: grey for solid cells, `colour(cell)` for the
+/// others.
+fn write_field_png(
+    path: &Path,
+    fields: &Fields,
+    colour: impl Fn(usize) -> [u8; 3],
+) -> Result<(), OutputError> {
     let (nx, ny) = (fields.nx, fields.ny);
     let mut pixels = Vec::with_capacity(3 * nx * ny);
     for y in (0..ny).rev() {
@@ -207,7 +244,7 @@ pub fn write_vorticity_png(path: &Path, fields: &Fields, limit: f64) -> Result<(
             let rgb = if fields.solid[c] {
                 [90, 90, 90]
             } else {
-                diverging(fields.vorticity[c], limit)
+                colour(c)
             };
             pixels.extend_from_slice(&rgb);
         }

@@ -1,6 +1,7 @@
-//! The packaged Flow FMU through its C ABI, on a coarse beam: fmpy's validation, drag as a
-//! negative Fx, saved and serialized states that continue bit for bit, clear errors for bad
-//! parameters, and flow-field pictures and VTK files in the output directory.
+//! The packaged Flow FMU through its C ABI, mostly on a coarse beam: fmpy's validation, drag
+//! as a negative Fx, saved and serialized states that continue bit for bit, the warm-up
+//! cache, clear errors for bad parameters, flow-field pictures and VTK files in the output
+//! directory, and the car read from the unpacked resources.
 
 use e2e::artifacts::flow_fmu;
 use e2e::fmu::LoadedFmu;
@@ -220,7 +221,7 @@ fn a_grid_too_fine_for_memory_and_an_unwritable_output_dir_are_named() {
 }
 
 #[test]
-fn the_output_dir_receives_vorticity_pictures_and_vtk_image_data() {
+fn the_output_dir_receives_vorticity_and_speed_pictures_and_vtk_image_data() {
     let fmu = LoadedFmu::load(&flow_fmu());
     let directory = tempfile::tempdir().expect("temp dir");
     let instance = coarse(&fmu, "pictures");
@@ -236,7 +237,13 @@ fn the_output_dir_receives_vorticity_pictures_and_vtk_image_data() {
     names.sort();
     // t = 0, 0.02 and 0.04 s within 0.05 s.
     let expected: Vec<String> = (0..3)
-        .flat_map(|i| [format!("flow-{i:05}.png"), format!("flow-{i:05}.vti")])
+        .flat_map(|i| {
+            [
+                format!("flow-{i:05}-speed.png"),
+                format!("flow-{i:05}.png"),
+                format!("flow-{i:05}.vti"),
+            ]
+        })
         .collect();
     assert_eq!(names, expected);
     let png = std::fs::read(directory.path().join("flow-00002.png")).expect("png");
