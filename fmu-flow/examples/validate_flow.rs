@@ -26,9 +26,11 @@ fn main() {
     moving_body_table();
     println!();
     println!(
-        "Each DFG grid halves the lattice inflow speed when it halves the spacing (diffusive \
-         scaling), so the Mach number and its compressibility error (about 2.7 % in Cd at a \
-         lattice peak inflow of 0.1) vanish with the spacing."
+        "Up to D = 40 each DFG grid halves the lattice inflow speed when it halves the spacing \
+         (diffusive scaling), so the Mach number and its compressibility error (about 2.7 % in \
+         Cd at a lattice peak inflow of 0.1) vanish with the spacing; D = 80 keeps D = 40's \
+         speed (error about 0.2 %) to halve the cost. The finest grid is the one the bounds \
+         are judged on: D = 40 for 2D-1, D = 80 for 2D-2 and 2D-3."
     );
     println!();
     println!("Schaefer & Turek DFG 2D-1 (Re 20, steady):");
@@ -64,8 +66,10 @@ fn observed_order(coarse: f64, medium: f64, fine: f64) -> (f64, f64) {
     (order, fine + (fine - medium) / (2f64.powf(order) - 1.0))
 }
 
-/// DFG 2D-2 at three resolutions (diffusive scaling), settled for 100 D/U and recorded for
-/// about 10 periods, with the observed order of accuracy of Cd_max.
+/// DFG 2D-2 at four resolutions, settled for 70 D/U (the kick's transient has gone: Cd_max
+/// and Cl_max within 0.1 % of 100 D/U at D = 20) and recorded for 15 D/U (about 4.5
+/// periods), with the observed order of accuracy of Cd_max on the three diffusively scaled
+/// grids.
 fn dfg_2d2_table() {
     println!();
     println!("Schaefer & Turek DFG 2D-2 (Re 100, periodic):");
@@ -85,10 +89,10 @@ fn dfg_2d2_table() {
         "wall s"
     );
     let mut cd_max = Vec::new();
-    for (d, u_max) in [(10, 0.1), (20, 0.05), (40, 0.025)] {
+    for (d, u_max) in [(10, 0.1), (20, 0.05), (40, 0.025), (80, 0.025)] {
         let mean = 2.0 / 3.0 * u_max;
-        let settle = (100.0 * d as f64 / mean) as usize;
-        let record = (35.0 * d as f64 / mean) as usize;
+        let settle = (70.0 * d as f64 / mean) as usize;
+        let record = (15.0 * d as f64 / mean) as usize;
         let began = Instant::now();
         let result = dfg_2d2(d, u_max, settle, record);
         cd_max.push(result.cd_max);
@@ -148,7 +152,7 @@ fn square_cylinder_table() {
     println!("reference bands: St 0.14-0.155, mean Cd 1.45-1.55 (Sohankar 1998, Sharma 2004)");
 }
 
-/// DFG 2D-3 at three resolutions (diffusive scaling).
+/// DFG 2D-3 at four resolutions.
 fn dfg_2d3_table() {
     println!();
     println!("Schaefer & Turek DFG 2D-3 (inflow 1.5 sin(pi t / 8), 0-8 s; u_max at the crest):");
@@ -156,7 +160,7 @@ fn dfg_2d3_table() {
         "{:>4} {:>6}  {:>8} {:>8}  {:>8} {:>8}",
         "D", "u_max", "Cd_max", "error", "Cl_max", "error"
     );
-    for (d, u_max) in [(10, 0.1), (20, 0.05), (40, 0.025)] {
+    for (d, u_max) in [(10, 0.1), (20, 0.05), (40, 0.025), (80, 0.025)] {
         let (cd_max, cl_max) = dfg_2d3(d, u_max);
         println!(
             "{d:>4} {u_max:>6}  {cd_max:>8.4} {:>+8.4}  {cl_max:>8.4} {:>+8.4}",

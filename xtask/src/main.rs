@@ -14,7 +14,9 @@
 //!   next to the memory-bandwidth limit measured in the same run;
 //! - `validate-flow`: the flow solver's benchmark cases on finer grids;
 //! - `flow-grid [dx...]`: the car's loads at 40.31 m/s, wing at 0 and 50 degrees, on three
-//!   grids, and the 2D drag area behind the default effective width.
+//!   grids, and the 2D drag area behind the default effective width;
+//! - `flow-braking [dx] [s]`: the car's flow through a whole stop with a prescribed speed
+//!   history, moving body and wing: wall time, finiteness and step-to-step jumps.
 
 mod package;
 mod python;
@@ -91,9 +93,10 @@ fn main() -> Result<()> {
         Some("bench") => bench(&root, &args[1..]),
         Some("validate-flow") => flow_example(&root, "validate_flow", &args[1..]),
         Some("flow-grid") => flow_example(&root, "flow_grid", &args[1..]),
+        Some("flow-braking") => flow_example(&root, "flow_braking", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid>{}",
+                "usage: cargo xtask <fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()

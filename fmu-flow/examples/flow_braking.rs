@@ -1,0 +1,150 @@
+//! `cargo xtask flow-braking`: the car's flow through a whole emergency stop with a
+//! prescribed speed history (no Vehicle FMU): speed 40.31 m/s braked at up to 0.95 g after a
+//! 0.5 s brake ramp, the body diving (heave and pitch), the wing swinging 50 degrees into the
+//! air-brake position at 5.82 rad/s, after a warm-up of 1 s at the initial speed (the
+//! study started from a developed flow). It reports the wall time, whether the flow stayed
+//! finite, and the largest step-to-step jumps of the loads next to their typical jump (a
+//! spike from nodes the moving parts uncover would stand out), and writes the loads to
+//! `out/flow-braking/loads.csv`.
+//!
+//! Usage: flow_braking [resolution m] [duration s] (defaults: the car's default grid, 6 s).
+
+use std::io::Write;
+use std::time::Instant;
+
+use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use fmu_flow::kinematics::Kinematics;
+use fmu_flow::simulation::{FlowSettings, FlowSimulation};
+
+const SPEED: f64 = 40.31;
+const PEAK_DECELERATION: f64 = 0.95 * 9.81;
+const RAMP: f64 = 0.5;
+const STEP: f64 = 0.005;
+const WING_ANGLE: f64 = 50.0;
+const WING_RATE: f64 = 5.82;
+/// Dive: heave and pitch settle to these with the deceleration (m, rad).
+const DIVE_HEAVE: f64 = -0.03;
+const DIVE_PITCH: f64 = 0.025;
+/// Flow developed at the initial speed before the stop, as the Flow FMU's warm-up (s).
+const WARM_UP: f64 = 1.0;
+
+/// The prescribed kinematics at `t` s into the stop.
+fn kinematics(t: f64) -> Kinematics {
+    // Deceleration ramps over RAMP s, then holds; the speed is its integral.
+    let a = -PEAK_DECELERATION * (t / RAMP).min(1.0);
+    let lost = if t < RAMP {
+        0.5 * PEAK_DECELERATION * t * t / RAMP
+    } else {
+        0.5 * PEAK_DECELERATION * RAMP + PEAK_DECELERATION * (t - RAMP)
+    };
+    let speed = (SPEED - lost).max(0.0);
+    let stopped = speed == 0.0;
+    // The body dives with the deceleration (first-order lag of 0.2 s, smooth rates).
+    let lag = 1.0 - (-t / 0.2).exp();
+    let rate = (-t / 0.2).exp() / 0.2;
+    let swing = WING_ANGLE.to_radians() / WING_RATE;
+    Kinematics {
+        speed,
+        accel: if stopped { 0.0 } else { a },
+        heave: DIVE_HEAVE * lag,
+        heave_rate: DIVE_HEAVE * rate,
+        pitch: DIVE_PITCH * lag,
+        pitch_rate: DIVE_PITCH * rate,
+        wing_angle: WING_RATE * t.min(swing),
+        wing_rate: if t < swing { WING_RATE } else { 0.0 },
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<f64> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse::<f64>())
+        .collect::<Result<_, _>>()?;
+    let resolution = args.first().copied().unwrap_or(DEFAULT_RESOLUTION);
+    let duration = args.get(1).copied().unwrap_or(6.0);
+    let car = CarDesign::load(&source_resources())?;
+    let settings = FlowSettings {
+        geometry: car.geometry(car.design_cg),
+        resolution,
+        density: 1.225,
+        viscosity: 1.5e-5,
+        span: car.effective_width,
+        mach_limit: 0.1,
+        fastest_speed: SPEED,
+        smagorinsky: 0.1,
+        turbulence: (0.0, 0.1),
+    };
+    let began = Instant::now();
+    let mut flow = FlowSimulation::new(settings, kinematics(0.0), 0.0)?;
+    let (nx, ny) = (flow.lattice().nx(), flow.lattice().ny());
+    println!(
+        "car braking from {SPEED} m/s, grid {resolution} m ({nx} x {ny} cells), lattice step {:.3e} s, {duration} s of flow",
+        flow.scaling().dt
+    );
+    flow.warm_up(&kinematics(0.0), WARM_UP)?;
+    let warmed = began.elapsed().as_secs_f64();
+    println!("warm-up of {WARM_UP} s at {SPEED} m/s: {warmed:.1} s wall time");
+    std::fs::create_dir_all("out/flow-braking")?;
+    let mut csv = std::io::BufWriter::new(std::fs::File::create("out/flow-braking/loads.csv")?);
+    writeln!(
+        csv,
+        "time,speed,wing_angle,Fx,Fz,My,Fx_body,Fz_body,Fx_wing,Fz_wing"
+    )?;
+    let steps = (duration / STEP).round() as usize;
+    let mut history = Vec::with_capacity(steps);
+    for n in 0..steps {
+        let t = n as f64 * STEP;
+        let k = kinematics(t);
+        if let Err(error) = flow.advance(&k, t, STEP) {
+            println!("stopped at t = {t:.3} s: {error}");
+            break;
+        }
+        let l = flow.loads();
+        let total = l.total();
+        writeln!(
+            csv,
+            "{:.3},{:.4},{:.4},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3}",
+            t + STEP,
+            k.speed,
+            k.wing_angle,
+            total.fx,
+            total.fz,
+            total.my,
+            l.body.fx,
+            l.body.fz,
+            l.wing.fx,
+            l.wing.fz
+        )?;
+        history.push((total.fx, total.fz, l.wing.fx, l.wing.fz));
+        if k.speed == 0.0 {
+            break;
+        }
+    }
+    let seconds = began.elapsed().as_secs_f64() - warmed;
+    println!(
+        "the stop: {} communication steps in {seconds:.1} s wall time ({:.2} s per second of flow)",
+        history.len(),
+        seconds / (history.len() as f64 * STEP)
+    );
+    let names = ["Fx", "Fz", "Fx_wing", "Fz_wing"];
+    for (i, name) in names.iter().enumerate() {
+        let pick = |h: &(f64, f64, f64, f64)| [h.0, h.1, h.2, h.3][i];
+        let mut jumps: Vec<f64> = history
+            .windows(2)
+            .map(|w| (pick(&w[1]) - pick(&w[0])).abs())
+            .collect();
+        jumps.sort_by(f64::total_cmp);
+        if jumps.is_empty() {
+            continue;
+        }
+        let (median, largest) = (jumps[jumps.len() / 2], jumps[jumps.len() - 1]);
+        let range = history.iter().map(pick).fold(f64::MIN, f64::max)
+            - history.iter().map(pick).fold(f64::MAX, f64::min);
+        println!(
+            "{name:>8}: range {range:9.1} N, largest step-to-step jump {largest:8.1} N ({:.1} x the median jump {median:.1} N)",
+            largest / median.max(1e-12)
+        );
+    }
+    println!("loads written to out/flow-braking/loads.csv");
+    Ok(())
+}
