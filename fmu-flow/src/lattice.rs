@@ -723,33 +723,53 @@ impl Lattice {
         };
         let nx = self.nx;
         let first = nx.saturating_sub(1 + sponge.width);
-        let columns = (0..sponge.inlet_width.min(first)).chain(first..nx);
-        for x in columns {
-            let rate = sponge.rate(x, nx);
-            if rate == 0.0 {
-                continue;
-            }
-            for y in 0..self.ny {
-                let (ux_far, uy_far) = self.sponge_velocity.unwrap_or(self.inlet_velocity[y]);
-                let cell = y * nx + x;
-                if self.cells[cell] != Cell::Fluid {
-                    continue;
+        let inlet_end = sponge.inlet_width.min(first);
+        let (far, inlet, cells) = (self.sponge_velocity, &self.inlet_velocity, &self.cells);
+        // Row by row, in parallel: each row has one far-field state, so its target populations
+        // are computed once; the columns go in blocks, direction by direction, so the loops
+        // run along contiguous memory and vectorize.
+        const BLOCK: usize = 64;
+        self.populations
+            .par_chunks_mut(9 * nx)
+            .zip(self.rho.par_chunks_mut(nx))
+            .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
+            .enumerate()
+            .for_each(|(y, ((populations, rho), (ux, uy)))| {
+                let (ux_far, uy_far) = far.unwrap_or(inlet[y]);
+                let target: [f64; 9] =
+                    std::array::from_fn(|q| equilibrium(q, 1.0, ux_far, uy_far) - WEIGHTS[q]);
+                for layer in [0..inlet_end, first..nx] {
+                    for start in layer.clone().step_by(BLOCK) {
+                        let len = BLOCK.min(layer.end - start);
+                        let mut rate = [0.0f64; BLOCK];
+                        for (i, rate) in rate[..len].iter_mut().enumerate() {
+                            if cells[y * nx + start + i] == Cell::Fluid {
+                                *rate = sponge.rate(start + i, nx);
+                            }
+                        }
+                        let (mut drho, mut jx, mut jy) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+                        for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
+                            let row = &mut populations[q * nx + start..q * nx + start + len];
+                            for (i, value) in row.iter_mut().enumerate() {
+                                let deviation = *value as f64;
+                                let relaxed = deviation - rate[i] * (deviation - target[q]);
+                                *value = flush_tiny(relaxed as f32);
+                                drho[i] += relaxed;
+                                jx[i] += cx as f64 * relaxed;
+                                jy[i] += cy as f64 * relaxed;
+                            }
+                        }
+                        for i in 0..len {
+                            if rate[i] > 0.0 {
+                                let density = 1.0 + drho[i];
+                                rho[start + i] = density as f32;
+                                ux[start + i] = (jx[i] / density) as f32;
+                                uy[start + i] = (jy[i] / density) as f32;
+                            }
+                        }
+                    }
                 }
-                let (mut rho, mut jx, mut jy) = (0.0, 0.0, 0.0);
-                for (q, weight) in WEIGHTS.iter().enumerate() {
-                    let index = (y * 9 + q) * nx + x;
-                    let f = self.populations[index] as f64 + weight;
-                    let relaxed = f - rate * (f - equilibrium(q, 1.0, ux_far, uy_far));
-                    self.populations[index] = (relaxed - weight) as f32;
-                    rho += relaxed;
-                    jx += VELOCITIES[q].0 as f64 * relaxed;
-                    jy += VELOCITIES[q].1 as f64 * relaxed;
-                }
-                self.rho[cell] = rho as f32;
-                self.ux[cell] = (jx / rho) as f32;
-                self.uy[cell] = (jy / rho) as f32;
-            }
-        }
+            });
     }
 
     /// The non-equilibrium stress `sum_i c_i c_i (f_i - f_i^eq)` (xx, yy, xy) of cell `(x, y)`
