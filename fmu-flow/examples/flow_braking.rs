@@ -43,9 +43,11 @@ fn kinematics(t: f64) -> Kinematics {
     let lag = 1.0 - (-t / 0.2).exp();
     let rate = (-t / 0.2).exp() / 0.2;
     let swing = WING_ANGLE.to_radians() / WING_RATE;
+    // The last step brakes only as much as the speed left, so the flow never runs backward.
+    let accel = if stopped { 0.0 } else { a.max(-speed / STEP) };
     Kinematics {
         speed,
-        accel: if stopped { 0.0 } else { a },
+        accel,
         heave: DIVE_HEAVE * lag,
         heave_rate: DIVE_HEAVE * rate,
         pitch: DIVE_PITCH * lag,

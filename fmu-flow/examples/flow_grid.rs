@@ -4,11 +4,11 @@
 //!
 //! Each run develops the flow from uniform for `WARM_UP` s and averages the loads over the
 //! next `AVERAGE` s, per metre of span. Usage: flow_grid [resolutions in m...]
-//! (default 0.05 0.035 0.025).
+//! (default 0.07, 0.05 and the car's default grid, 0.035).
 
 use std::time::Instant;
 
-use fmu_flow::geometry::car::{CarDesign, source_resources};
+use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
 use fmu_flow::kinematics::Kinematics;
 use fmu_flow::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
@@ -79,7 +79,7 @@ fn main() -> anyhow::Result<()> {
         .map(|a| a.parse::<f64>())
         .collect::<Result<_, _>>()?;
     if resolutions.is_empty() {
-        resolutions = vec![0.05, 0.035, 0.025];
+        resolutions = vec![0.07, 0.05, DEFAULT_RESOLUTION];
     }
     let car = CarDesign::load(&source_resources())?;
     let q = 0.5 * DENSITY * SPEED * SPEED;
@@ -110,18 +110,19 @@ fn main() -> anyhow::Result<()> {
             );
             if let Some(p) = &previous {
                 let (pb, pw) = (p.loads.body, p.loads.wing);
+                // Of the figures as printed: drag and downforce.
                 println!(
                     "{:>42} {:>10} {:>14} {:>10} {:>14}",
                     "change from the coarser grid:",
-                    change(b.fx, pb.fx),
-                    change(b.fz, pb.fz),
-                    change(w.fx, pw.fx),
-                    change(w.fz, pw.fz)
+                    change(-b.fx, -pb.fx),
+                    change(-b.fz, -pb.fz),
+                    change(-w.fx, -pw.fx),
+                    change(-w.fz, -pw.fz)
                 );
             }
-            if wing_deg == 0.0 && Some(&dx) == resolutions.last() {
+            if wing_deg == 0.0 && dx == DEFAULT_RESOLUTION {
                 println!(
-                    "  design state on the finest grid: D'/q = {drag_area:.4} m; the reference car's drag area {:.4} m^2 over it gives an effective width of {:.3} m",
+                    "  design state on the default grid: D'/q = {drag_area:.4} m; the reference car's drag area {:.4} m^2 over it gives an effective width of {:.3} m",
                     car.drag_area,
                     car.drag_area / drag_area
                 );

@@ -302,7 +302,7 @@ impl Slave for Flow {
 
     const VARIABLES: &'static [V] = &[
         V::real_parameter("resolution", 0, |s| s.params.resolution, |s, v| s.params.resolution = v)
-            .describe("Grid spacing of the lattice (0: the configuration's default, 2.5 mm for the beam, 25 mm for the car)")
+            .describe("Grid spacing of the lattice (0: the configuration's default, 2.5 mm for the beam, 35 mm for the car)")
             .unit("m")
             .min(0.0)
             .start(0.0),

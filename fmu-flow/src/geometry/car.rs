@@ -20,8 +20,10 @@ use serde::Deserialize;
 use super::{Domain, Floor, Geometry, Part, PartKind};
 
 /// The default grid spacing (m): the finest at which a 6 s braking run takes about three
-/// minutes on two cores (`cargo xtask flow-grid` prints the wall time).
-pub const DEFAULT_RESOLUTION: f64 = 0.025;
+/// minutes on two cores. `cargo xtask flow-braking` measured 66 s of wall time per second of
+/// flow at 25 mm and 45 s at 30 mm (moving body and wing, 1 s warm-up apart); 35 mm is the
+/// step below that fits.
+pub const DEFAULT_RESOLUTION: f64 = 0.035;
 
 /// The car's resource files as the crate ships them (for tools and tests run from the
 /// source tree; the FMU reads its own unpacked `resources/`).
