@@ -31,6 +31,29 @@ fn coarse<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
     instance
 }
 
+/// Asserts that initializing `instance` fails with a log message containing `message`.
+fn assert_initialization_fails(instance: &Instance, message: &str) {
+    assert_eq!(instance.setup(0.0, None), fmi2Status::OK);
+    assert_eq!(instance.enter_initialization(), fmi2Status::OK);
+    assert_eq!(instance.exit_initialization(), fmi2Status::ERROR);
+    assert!(
+        instance.log.contains(message),
+        "{:#?}",
+        instance.log.records()
+    );
+}
+
+/// The car on a coarse 50 mm grid at the study's initial speed, not yet initialized.
+fn coarse_car<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
+    let instance = instantiate(fmu, name);
+    assert_eq!(
+        instance.set_string(&[CONFIGURATION], &["car"]),
+        fmi2Status::OK
+    );
+    instance.set_reals(&[("resolution", 0.05), ("speed", 40.31)]);
+    instance
+}
+
 fn bits(instance: &Instance, steps: std::ops::Range<usize>) -> Vec<u64> {
     steps
         .flat_map(|n| {
@@ -88,12 +111,7 @@ fn the_beam_feels_drag_and_saved_and_serialized_states_continue_bit_for_bit() {
 #[test]
 fn the_car_reads_its_outlines_from_the_unpacked_resources_and_feels_drag() {
     let fmu = LoadedFmu::load(&flow_fmu());
-    let instance = instantiate(&fmu, "car");
-    assert_eq!(
-        instance.set_string(&[CONFIGURATION], &["car"]),
-        fmi2Status::OK
-    );
-    instance.set_reals(&[("resolution", 0.05), ("speed", 40.31)]);
+    let instance = coarse_car(&fmu, "car");
     instance.initialize(0.0, None);
     for n in 0..4 {
         assert_eq!(
@@ -143,22 +161,8 @@ fn a_car_without_its_wing_file_fails_initialization_and_names_the_file() {
     let fmu = LoadedFmu::load(&flow_fmu());
     let wing = fmu.dir.join("resources/geometry/wing.csv");
     std::fs::remove_file(&wing).expect("the packaged wing outline");
-    let instance = instantiate(&fmu, "car");
-    assert_eq!(
-        instance.set_string(&[CONFIGURATION], &["car"]),
-        fmi2Status::OK
-    );
-    instance.set_reals(&[("resolution", 0.05), ("speed", 40.31)]);
-    assert_eq!(instance.setup(0.0, None), fmi2Status::OK);
-    assert_eq!(instance.enter_initialization(), fmi2Status::OK);
-    assert_eq!(instance.exit_initialization(), fmi2Status::ERROR);
-    assert!(
-        instance
-            .log
-            .contains(&format!("car geometry file {}", wing.display())),
-        "{:#?}",
-        instance.log.records()
-    );
+    let instance = coarse_car(&fmu, "car");
+    assert_initialization_fails(&instance, &format!("car geometry file {}", wing.display()));
 }
 
 #[test]
@@ -169,15 +173,9 @@ fn an_unknown_configuration_fails_initialization_and_names_the_value() {
         instance.set_string(&[CONFIGURATION], &["plane"]),
         fmi2Status::OK
     );
-    assert_eq!(instance.setup(0.0, None), fmi2Status::OK);
-    assert_eq!(instance.enter_initialization(), fmi2Status::OK);
-    assert_eq!(instance.exit_initialization(), fmi2Status::ERROR);
-    assert!(
-        instance
-            .log
-            .contains("configuration \"plane\" is not known (known: beam, car)"),
-        "{:#?}",
-        instance.log.records()
+    assert_initialization_fails(
+        &instance,
+        "configuration \"plane\" is not known (known: beam, car)",
     );
 }
 
@@ -186,14 +184,7 @@ fn a_grid_too_fine_for_memory_and_an_unwritable_output_dir_are_named() {
     let fmu = LoadedFmu::load(&flow_fmu());
     let fine = coarse(&fmu, "fine");
     fine.set_reals(&[("resolution", 1e-5)]);
-    assert_eq!(fine.setup(0.0, None), fmi2Status::OK);
-    assert_eq!(fine.enter_initialization(), fmi2Status::OK);
-    assert_eq!(fine.exit_initialization(), fmi2Status::ERROR);
-    assert!(
-        fine.log.contains("resolution = 0.00001 m"),
-        "{:#?}",
-        fine.log.records()
-    );
+    assert_initialization_fails(&fine, "resolution = 0.00001 m");
 
     let blocked = tempfile::tempdir().expect("temp dir");
     let file = blocked.path().join("a-file");
