@@ -65,17 +65,12 @@ fn main() -> anyhow::Result<()> {
     let resolution = args.first().copied().unwrap_or(DEFAULT_RESOLUTION);
     let duration = args.get(1).copied().unwrap_or(6.0);
     let car = CarDesign::load(&source_resources())?;
-    let settings = FlowSettings {
-        geometry: car.geometry(car.design_cg),
+    let settings = FlowSettings::in_air(
+        car.geometry(car.design_cg),
         resolution,
-        density: 1.225,
-        viscosity: 1.5e-5,
-        span: car.effective_width,
-        mach_limit: 0.1,
-        fastest_speed: SPEED,
-        smagorinsky: 0.1,
-        turbulence: (0.0, 0.1),
-    };
+        car.effective_width,
+        SPEED,
+    );
     let began = Instant::now();
     let mut flow = FlowSimulation::new(settings, kinematics(0.0), 0.0)?;
     let (nx, ny) = (flow.lattice().nx(), flow.lattice().ny());

@@ -13,6 +13,7 @@ use fmu_flow::kinematics::Kinematics;
 use fmu_flow::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
 const SPEED: f64 = 40.31;
+/// The air density of [`FlowSettings::in_air`] (kg/m^3), for the dynamic pressure.
 const DENSITY: f64 = 1.225;
 /// Flow time from the uniform start before averaging (s): 15 car lengths of air.
 const WARM_UP: f64 = 1.5;
@@ -29,17 +30,7 @@ struct Run {
 }
 
 fn run(car: &CarDesign, resolution: f64, wing_deg: f64) -> anyhow::Result<Run> {
-    let settings = FlowSettings {
-        geometry: car.geometry(car.design_cg),
-        resolution,
-        density: DENSITY,
-        viscosity: 1.5e-5,
-        span: 1.0,
-        mach_limit: 0.1,
-        fastest_speed: SPEED,
-        smagorinsky: 0.1,
-        turbulence: (0.0, 0.1),
-    };
+    let settings = FlowSettings::in_air(car.geometry(car.design_cg), resolution, 1.0, SPEED);
     let k = Kinematics {
         speed: SPEED,
         wing_angle: wing_deg.to_radians(),

@@ -363,10 +363,7 @@ impl Lattice {
     fn mark_linked(&mut self, xs: std::ops::Range<usize>, ys: std::ops::Range<usize>) {
         let nx = self.nx;
         if self.linked.len() != self.cells.len() {
-            self.linked = vec![false; self.cells.len()];
-            for &(cell, _) in self.links.keys() {
-                self.linked[cell] = true;
-            }
+            self.rebuild_linked();
             return;
         }
         for y in ys.clone() {
@@ -479,17 +476,6 @@ impl Lattice {
         self.runs.clear();
     }
 
-    /// Changes the velocity of wall `(x, y)` (lattice units), or makes it a wall. Cheap for a
-    /// cell that already is one (the road under a braking car, every step).
-    pub fn set_wall_velocity(&mut self, x: usize, y: usize, velocity: (f64, f64)) {
-        let cell = &mut self.cells[y * self.nx + x];
-        if let Cell::Wall(..) = cell {
-            *cell = Cell::Wall(velocity.0 as f32, velocity.1 as f32);
-        } else {
-            self.set_wall(x, y, velocity);
-        }
-    }
-
     /// The kind of cell `(x, y)`.
     pub fn cell(&self, x: usize, y: usize) -> Cell {
         self.cells[y * self.nx + x]
@@ -590,12 +576,17 @@ impl Lattice {
         self.open_boundaries();
     }
 
-    /// Recomputes the interior runs of every row.
-    fn rebuild_all_runs(&mut self) {
+    /// Recomputes which cells have links, from the links.
+    fn rebuild_linked(&mut self) {
         self.linked = vec![false; self.cells.len()];
         for &(cell, _) in self.links.keys() {
             self.linked[cell] = true;
         }
+    }
+
+    /// Recomputes the interior runs of every row.
+    fn rebuild_all_runs(&mut self) {
+        self.rebuild_linked();
         self.runs.resize_with(self.ny, Vec::new);
         for y in 0..self.ny {
             self.runs[y].clear();

@@ -50,6 +50,25 @@ pub struct FlowSettings {
     pub turbulence: (f64, f64),
 }
 
+impl FlowSettings {
+    /// Air at sea level (1.225 kg/m^3, 1.5e-5 m^2/s) around `geometry` on a grid of
+    /// `resolution` m, with the Flow FMU's numerical defaults (Mach limit 0.1 on
+    /// `fastest_speed` m/s, Smagorinsky 0.1, steady inflow) and loads over `span` m.
+    pub fn in_air(geometry: Geometry, resolution: f64, span: f64, fastest_speed: f64) -> Self {
+        Self {
+            geometry,
+            resolution,
+            density: 1.225,
+            viscosity: 1.5e-5,
+            span,
+            mach_limit: 0.1,
+            fastest_speed,
+            smagorinsky: 0.1,
+            turbulence: (0.0, 0.1),
+        }
+    }
+}
+
 /// A settings value the solver cannot run with.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SettingsError {

@@ -19,17 +19,7 @@ fn car() -> CarDesign {
 
 /// Coarse settings (`resolution` m) for `geometry`, one metre of span.
 fn settings(geometry: Geometry, resolution: f64) -> FlowSettings {
-    FlowSettings {
-        geometry,
-        resolution,
-        density: 1.225,
-        viscosity: 1.5e-5,
-        span: 1.0,
-        mach_limit: 0.1,
-        fastest_speed: SPEED,
-        smagorinsky: 0.1,
-        turbulence: (0.0, 0.1),
-    }
+    FlowSettings::in_air(geometry, resolution, 1.0, SPEED)
 }
 
 fn cruising() -> Kinematics {
