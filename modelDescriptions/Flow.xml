@@ -98,6 +98,9 @@
     <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)" causality="parameter" variability="fixed">
       <String start="beam"/>
     </ScalarVariable>
+    <ScalarVariable name="model" valueReference="3" description="Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients over wing angle, pitch and heave from resources/maps/, times the dynamic pressure)" causality="parameter" variability="fixed">
+      <String start="cfd"/>
+    </ScalarVariable>
     <ScalarVariable name="cache_dir" valueReference="2" description="Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
@@ -161,7 +164,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="29" dependencies="" dependenciesKind=""/>
       <Unknown index="30" dependencies="" dependenciesKind=""/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
@@ -170,9 +172,9 @@
       <Unknown index="35" dependencies="" dependenciesKind=""/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
       <Unknown index="37" dependencies="" dependenciesKind=""/>
+      <Unknown index="38" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
@@ -181,6 +183,7 @@
       <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -146,10 +146,10 @@
       <Real start="10"/>
     </ScalarVariable>
     <ScalarVariable name="mf_C" valueReference="27" description="Magic Formula shape factor C" causality="parameter" variability="fixed">
-      <Real start="1.9"/>
+      <Real start="1.75"/>
     </ScalarVariable>
     <ScalarVariable name="mf_D" valueReference="28" description="Magic Formula peak factor D: the tyre's own peak friction on a nominal road" causality="parameter" variability="fixed">
-      <Real start="1.15"/>
+      <Real start="1.245"/>
     </ScalarVariable>
     <ScalarVariable name="mf_E" valueReference="29" description="Magic Formula curvature factor E" causality="parameter" variability="fixed">
       <Real start="0.97"/>
@@ -183,6 +183,9 @@
     </ScalarVariable>
     <ScalarVariable name="v0" valueReference="39" description="Initial cruising speed (study: 40.31 m/s)" causality="parameter" variability="fixed">
       <Real unit="m/s" start="40.31"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction_speed_decay" valueReference="42" description="Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)" causality="parameter" variability="fixed">
+      <Real start="0.12"/>
     </ScalarVariable>
     <ScalarVariable name="stop_speed" valueReference="40" description="Speed below which the car counts as stopped and the run ends" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.01"/>
@@ -274,10 +277,9 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="48" dependencies="" dependenciesKind=""/>
       <Unknown index="49" dependencies="" dependenciesKind=""/>
-      <Unknown index="50"/>
-      <Unknown index="51" dependencies="" dependenciesKind=""/>
+      <Unknown index="50" dependencies="" dependenciesKind=""/>
+      <Unknown index="51"/>
       <Unknown index="52" dependencies="" dependenciesKind=""/>
       <Unknown index="53" dependencies="" dependenciesKind=""/>
       <Unknown index="54" dependencies="" dependenciesKind=""/>
@@ -285,7 +287,7 @@
       <Unknown index="56" dependencies="" dependenciesKind=""/>
       <Unknown index="57" dependencies="" dependenciesKind=""/>
       <Unknown index="58" dependencies="" dependenciesKind=""/>
-      <Unknown index="59"/>
+      <Unknown index="59" dependencies="" dependenciesKind=""/>
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
@@ -294,11 +296,11 @@
       <Unknown index="65"/>
       <Unknown index="66"/>
       <Unknown index="67"/>
-      <Unknown index="68" dependencies="" dependenciesKind=""/>
+      <Unknown index="68"/>
       <Unknown index="69" dependencies="" dependenciesKind=""/>
+      <Unknown index="70" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
       <Unknown index="51"/>
@@ -320,6 +322,7 @@
       <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
+      <Unknown index="70"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

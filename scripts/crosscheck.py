@@ -138,18 +138,21 @@ class Instance:
 class PythonMaster:
     """Jacobi / Gauss-Seidel on FMU2Slave with the semantics of `cosim run`."""
 
-    def __init__(self, system_file, unpack_root):
+    def __init__(self, system_file, unpack_root, stop_time=None, sets=()):
         with open(system_file, "rb") as f:
             system = tomllib.load(f)
         base = os.path.dirname(os.path.abspath(system_file))
         self.start = float(system.get("start_time", 0.0))
-        self.stop = float(system["stop_time"])
+        self.stop = float(system["stop_time"] if stop_time is None else stop_time)
         self.step = float(system["step"])
         self.algorithm = system.get("algorithm", "jacobi")
         self.instances = []
         for spec in system["instance"]:
             instance = Instance(spec["name"], os.path.join(base, spec["fmu"]), unpack_root)
-            instance.parameters = spec.get("parameters", {})
+            instance.parameters = dict(spec.get("parameters", {}))
+            for name, variable, value in sets:
+                if name == spec["name"]:
+                    instance.parameters[variable] = value
             self.instances.append(instance)
         self.by_name = {i.name: i for i in self.instances}
         names = [i.name for i in self.instances]
@@ -286,13 +289,31 @@ def compare(label, ours, theirs, columns):
     return ok, worst
 
 
-def master(cosim, systems):
+def parse_set(text):
+    """`instance.variable=value` of `--set`, the value read as TOML (else a string), as cosim does."""
+    path, _, value = text.partition("=")
+    instance, _, variable = path.strip().partition(".")
+    if not (instance and variable and _):
+        raise SystemExit(f"--set {text}: not instance.variable=value")
+    value = value.strip()
+    try:
+        parsed = tomllib.loads(f"v = {value}")["v"]
+    except tomllib.TOMLDecodeError:
+        parsed = value
+    return instance, variable, parsed
+
+
+def master(cosim, systems, stop_time=None, sets=()):
     ok = True
+    overrides = [] if stop_time is None else ["--stop-time", repr(stop_time)]
+    for text in sets:
+        overrides += ["--set", text]
+    parsed_sets = [parse_set(text) for text in sets]
     for system_file in systems:
         with tempfile.TemporaryDirectory() as scratch:
             out = os.path.join(scratch, "cosim")
             run = subprocess.run(
-                [cosim, "run", system_file, "--out", out, "--quiet"], capture_output=True, text=True
+                [cosim, "run", system_file, "--out", out, "--quiet", *overrides], capture_output=True, text=True
             )
             if run.returncode != 0:
                 print(f"{system_file}: cosim failed: {run.stderr.strip()}")
@@ -301,7 +322,7 @@ def master(cosim, systems):
             with open(os.path.join(out, "results.csv"), newline="") as f:
                 table = list(csv.reader(f))
             columns, ours = table[0][1:], table[1:]
-            theirs = PythonMaster(system_file, scratch).run(columns)
+            theirs = PythonMaster(system_file, scratch, stop_time, parsed_sets).run(columns)
             passed, worst = compare(os.path.basename(system_file), ours, theirs, columns)
             identical = all(float(x) == float(y) for a, b in zip(ours, theirs) for x, y in zip(a, b))
             verdict = "bit-identical" if identical else f"max relative difference {worst:.2e}"
@@ -537,6 +558,12 @@ def main():
         sub = commands.add_parser(name)
         sub.add_argument("--cosim", required=True)
         sub.add_argument("systems", nargs="+")
+        if name == "master":
+            sub.add_argument("--stop-time", type=float, help="override every system's stop time (s)")
+            sub.add_argument(
+                "--set", action="append", default=[], metavar="INSTANCE.VARIABLE=VALUE",
+                help="override a parameter in every system that has the instance, as cosim run --set",
+            )
     args = parser.parse_args()
     if args.command == "validate":
         ok = validate(args.fmus)
@@ -547,7 +574,7 @@ def main():
     elif args.command == "container":
         ok = container(args.cosim, args.systems)
     else:
-        ok = master(args.cosim, args.systems)
+        ok = master(args.cosim, args.systems, args.stop_time, args.set)
     print("cross-check:", "PASSED" if ok else "FAILED")
     return 0 if ok else 1
 

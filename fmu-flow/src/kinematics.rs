@@ -32,10 +32,19 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// The inputs extrapolated by `elapsed` (s) with their rates.
+    /// The inputs extrapolated by `elapsed` (s) with their rates. A braking car that comes
+    /// to rest inside the step stays at rest (speed 0, no frame acceleration) rather than
+    /// reversing: the speed is extrapolated no further than zero.
     pub fn after(&self, elapsed: f64) -> Self {
+        let speed = self.speed + self.accel * elapsed;
+        let (speed, accel) = if self.speed >= 0.0 && speed < 0.0 && self.accel < 0.0 {
+            (0.0, 0.0)
+        } else {
+            (speed, self.accel)
+        };
         Self {
-            speed: self.speed + self.accel * elapsed,
+            speed,
+            accel,
             heave: self.heave + self.heave_rate * elapsed,
             pitch: self.pitch + self.pitch_rate * elapsed,
             wing_angle: self.wing_angle + self.wing_rate * elapsed,
@@ -117,5 +126,29 @@ mod tests {
             (numeric.1 - pose.velocity.1).abs() < 1e-5,
             "{numeric:?} {pose:?}"
         );
+    }
+
+    #[test]
+    fn a_car_that_stops_inside_a_step_stays_at_rest() {
+        let braking = Kinematics {
+            speed: 0.02,
+            accel: -8.0,
+            ..Kinematics::default()
+        };
+        let before = braking.after(0.002);
+        assert!(
+            (before.speed - 0.004).abs() < 1e-15 && before.accel == -8.0,
+            "{before:?}"
+        );
+        let after = braking.after(0.005);
+        assert_eq!((after.speed, after.accel), (0.0, 0.0));
+        // Only a stop is held: a car accelerating from rest, or one already going
+        // backwards, extrapolates as it is.
+        let reversing = Kinematics {
+            speed: -1.0,
+            accel: -1.0,
+            ..Kinematics::default()
+        };
+        assert_eq!(reversing.after(1.0).speed, -2.0);
     }
 }

@@ -21,6 +21,7 @@ mod kernel;
 pub mod kinematics;
 pub mod lattice;
 pub mod output;
+pub mod quasi_steady;
 pub mod simulation;
 pub mod sponge;
 pub mod turbulence;
@@ -40,6 +41,7 @@ use serde::{Deserialize, Serialize};
 use geometry::Configuration;
 use kinematics::Kinematics;
 use output::FieldWriter;
+use quasi_steady::{CoefficientMap, QuasiSteady};
 use simulation::{FlowSettings, FlowSimulation, Loads};
 
 /// The parameters as the host sets them (SI units; 0 for a domain length means the
@@ -48,6 +50,8 @@ use simulation::{FlowSettings, FlowSimulation, Loads};
 pub struct FlowParameters {
     /// The `configuration` name.
     pub configuration: String,
+    /// The `model`: `cfd` (the flow solved) or `quasi-steady` (a coefficient map).
+    pub model: String,
     /// Grid spacing (m; 0: the configuration's default).
     pub resolution: f64,
     /// Air density (kg/m^3).
@@ -95,6 +99,7 @@ impl Default for FlowParameters {
     fn default() -> Self {
         Self {
             configuration: "beam".into(),
+            model: "cfd".into(),
             resolution: 0.0,
             density: 1.225,
             viscosity: 1.5e-5,
@@ -226,8 +231,10 @@ pub struct Flow {
     pub params: FlowParameters,
     /// Kinematic inputs.
     pub inputs: Kinematics,
-    /// The flow, from initialization on.
+    /// The flow, from initialization on (`model = cfd`).
     pub simulation: Option<FlowSimulation>,
+    /// The coefficient map, from initialization on (`model = quasi-steady`).
+    pub quasi_steady: Option<QuasiSteady>,
     /// Flow-field output, when `output_dir` is set.
     pub writer: Option<FieldWriter>,
     /// The FMU's unpacked `resources/` directory, where the car's outlines are read from
@@ -246,10 +253,51 @@ impl Flow {
     }
 
     fn loads(&self, pick: fn(&simulation::PartLoads) -> Loads) -> Loads {
-        self.simulation
-            .as_ref()
-            .map(|s| pick(&s.loads()))
-            .unwrap_or_default()
+        let loads = match (&self.simulation, &self.quasi_steady) {
+            (Some(simulation), _) => simulation.loads(),
+            (None, Some(model)) => model.loads(),
+            (None, None) => return Loads::default(),
+        };
+        pick(&loads)
+    }
+
+    /// Initialization in `model = quasi-steady`: the configuration's map from the resources.
+    fn initialize_quasi_steady(&mut self, log: &Logger) -> Result<(), SlaveError> {
+        let settings = self.params.settings(&self.inputs, &self.resources)?;
+        let file = quasi_steady::map_path(&self.resources, &self.params.configuration);
+        if !file.is_file() {
+            return Err(SlaveError::new(format!(
+                "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map builds the car's)",
+                self.params.configuration,
+                file.display()
+            )));
+        }
+        let map = CoefficientMap::load(&file).map_err(|e| SlaveError::new(e.to_string()))?;
+        if map.configuration != self.params.configuration {
+            return Err(SlaveError::new(format!(
+                "quasi-steady map {} is of configuration {}, not {}",
+                file.display(),
+                map.configuration,
+                self.params.configuration
+            )));
+        }
+        log.event(&format!(
+            "quasi-steady {} configuration: {} map points (wing angle x pitch x heave), measured by CFD at {} m/s on a {} m grid",
+            self.params.configuration,
+            map.len(),
+            map.speed,
+            map.resolution
+        ));
+        if !self.params.output_dir.is_empty() {
+            log.warning("model = quasi-steady solves no flow: output_dir gets no pictures");
+        }
+        self.quasi_steady = Some(QuasiSteady::new(
+            map,
+            settings.density,
+            settings.span,
+            &self.inputs,
+        ));
+        Ok(())
     }
 
     fn time_step(&self) -> f64 {
@@ -385,6 +433,9 @@ impl Slave for Flow {
         V::string_parameter("configuration", 0, |s| &s.params.configuration, |s, v| s.params.configuration = v.to_owned())
             .describe("Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)")
             .start_string("beam"),
+        V::string_parameter("model", 3, |s| &s.params.model, |s, v| s.params.model = v.to_owned())
+            .describe("Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients over wing angle, pitch and heave from resources/maps/, times the dynamic pressure)")
+            .start_string("cfd"),
         V::string_parameter("cache_dir", 2, |s| &s.params.cache_dir, |s, v| s.params.cache_dir = v.to_owned())
             .describe("Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)")
             .start_string(""),
@@ -473,12 +524,22 @@ impl Slave for Flow {
             params: FlowParameters::default(),
             inputs: Kinematics::default(),
             simulation: None,
+            quasi_steady: None,
             writer: None,
             resources,
         })
     }
 
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), SlaveError> {
+        match self.params.model.as_str() {
+            "cfd" => {}
+            "quasi-steady" => return self.initialize_quasi_steady(log),
+            other => {
+                return Err(SlaveError::new(format!(
+                    "model = \"{other}\" is unknown: use cfd or quasi-steady"
+                )));
+            }
+        }
         let settings = self.params.settings(&self.inputs, &self.resources)?;
         let writer = if self.params.output_dir.is_empty() {
             None
@@ -554,6 +615,16 @@ impl Slave for Flow {
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &Logger) -> Result<StepOutcome, SlaveError> {
+        if let Some(model) = self.quasi_steady.as_mut() {
+            if self.inputs.speed < 0.0 {
+                return Err(SlaveError::new(format!(
+                    "speed = {} m/s at t = {time} s is negative: the map is of air from ahead",
+                    self.inputs.speed
+                )));
+            }
+            model.advance(&self.inputs, step);
+            return Ok(StepOutcome::Complete);
+        }
         let Some(simulation) = self.simulation.as_mut() else {
             return Err(SlaveError::new("the flow was not initialized"));
         };

@@ -142,13 +142,15 @@ pub struct Loads {
 }
 
 impl Loads {
-    fn add(&mut self, other: Loads) {
+    /// Adds `other` component by component.
+    pub fn add(&mut self, other: Loads) {
         self.fx += other.fx;
         self.fz += other.fz;
         self.my += other.my;
     }
 
-    fn scaled(self, factor: f64) -> Loads {
+    /// Every component times `factor`.
+    pub fn scaled(self, factor: f64) -> Loads {
         Loads {
             fx: self.fx * factor,
             fz: self.fz * factor,
@@ -172,12 +174,14 @@ pub struct PartLoads {
 }
 
 impl PartLoads {
-    fn add(&mut self, other: PartLoads) {
+    /// Adds `other` part by part.
+    pub fn add(&mut self, other: PartLoads) {
         self.body.add(other.body);
         self.wing.add(other.wing);
     }
 
-    fn scaled(self, factor: f64) -> PartLoads {
+    /// Every part's loads times `factor`.
+    pub fn scaled(self, factor: f64) -> PartLoads {
         PartLoads {
             body: self.body.scaled(factor),
             wing: self.wing.scaled(factor),

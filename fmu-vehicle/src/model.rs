@@ -171,11 +171,14 @@ impl Model {
         let fz_wheel = tyre.vertical_force(deflection, deflection_rate);
         let radius = tyre.effective_radius(fz_wheel);
         let slip = slip_ratio(omega, radius, vx, tyre.low_speed);
-        let fx_wheel = tyre.longitudinal_force(fz_wheel, slip);
-        // d Fx / d omega through the slip, for the implicit wheel update.
+        let sliding = tyre.sliding_speed_factor(omega * radius - vx);
+        let fx_wheel = sliding * tyre.longitudinal_force(fz_wheel, slip);
+        // d Fx / d omega through the slip, for the implicit wheel update (the sliding-speed
+        // factor changes slowly and is held).
         let h = 1e-6;
-        let slope = (tyre.longitudinal_force(fz_wheel, slip + h)
-            - tyre.longitudinal_force(fz_wheel, slip - h))
+        let slope = sliding
+            * (tyre.longitudinal_force(fz_wheel, slip + h)
+                - tyre.longitudinal_force(fz_wheel, slip - h))
             / (2.0 * h);
         let slip_per_omega = if slip.abs() < 1.0 {
             radius / vx.abs().max(tyre.low_speed)

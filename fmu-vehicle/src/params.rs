@@ -212,6 +212,7 @@ impl VehicleParameters {
         for (name, value) in [
             ("tyre_vertical_damping", tyre.vertical_damping),
             ("rolling_resistance", tyre.rolling_resistance),
+            ("friction_speed_decay", tyre.friction_speed_decay),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{name} = {value} must be finite and >= 0"));

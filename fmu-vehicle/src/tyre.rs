@@ -64,38 +64,32 @@ impl MagicFormula {
     };
 
     /// Nominal dry-asphalt passenger-car tyre used by the study:
-    /// B = 10, C = 1.9, D = 1.15, E = 0.97.
+    /// B = 10, C = 1.75, D = 1.245, E = 0.97, calibrated (with the sliding-speed decay
+    /// [`Tyre::friction_speed_decay`] 0.12 of [`Tyre::study_default`]) so that the coupled
+    /// scenario A reproduces the study's full-scale stop (`cargo xtask braking`).
     ///
-    /// Shape (B, C, E) is taken unchanged from the MathWorks dry-tarmac set
+    /// B and E are the MathWorks dry-tarmac set's
     /// ([`MagicFormula::SIMSCAPE_DRY_TARMAC`], Simscape Driveline
     /// "Tire-Road Interaction (Magic Formula)",
     /// <https://www.mathworks.com/help/sdl/ref/tireroadinteractionmagicformula.html>).
-    /// It puts the peak at a slip ratio of about 0.18 and gives a locked-wheel
-    /// coefficient about 0.915 of the peak.
+    /// C is lowered from its 1.9 towards the 1.65 Pacejka gives as typical of
+    /// longitudinal force: the curve falls less past its peak. On the study's road
+    /// (scale 0.71) the peak sits at a slip ratio of 0.19 and a locked wheel keeps 0.95
+    /// of the peak before the sliding-speed decay.
     ///
-    /// D is raised from 1.0 to 1.15 on purpose. The study scales the tyre's
-    /// own friction by the road factor 0.71 (Adams-style), and the measured
-    /// stop from 40.31 m/s implies about 0.8 g sustained. With D = 1.0 the
-    /// best a perfectly used tyre can give is 0.71 g, plus roughly 0.04 g
-    /// (averaged over the stop) from aerodynamic drag (about 0.05 g at
-    /// 40 m/s, `Cd A` about 0.6 m^2, 1.2 t) and rolling resistance (0.012 g),
-    /// so at most about 0.75 g: the measured stop could not be reproduced.
-    /// Reaching 0.8 g needs `0.71 D >= 0.76` at 100 % use of the peak, i.e.
-    /// D >= 1.07, and D of about 1.13 to 1.19 if a fixed brake balance and
-    /// load transfer mean the axles use only 90 % to 95 % of the peak.
-    /// D = 1.15 gives a scaled peak of 0.817 and a scaled locked-wheel value
-    /// of 0.747. It lies within the 0.9 to 1.7 "typical range" of the
-    /// Pacejka '94 longitudinal friction coefficient (parameter b2 / 1000,
-    /// sample value 1.1) in Edy, "Pacejka '94 parameters explained - a
-    /// comprehensive guide",
+    /// D is the tyre's own peak friction. The study scales it by the road factor 0.71
+    /// (Adams-style), and the measured stop from 40.31 m/s (111 m, 5.34 s, 0.5 s ramp)
+    /// implies about 0.8 g sustained; with D = 1.0 the best a perfectly used tyre could
+    /// give is 0.71 g. D = 1.245 gives a scaled peak of 0.884; a wheel locked at 40 m/s
+    /// then slides at 0.65 (0.95 x 0.884 x the decay factor 0.775), at 5 m/s at 0.81.
+    /// D lies within the 0.9 to 1.7 "typical range" of the Pacejka '94 longitudinal
+    /// friction coefficient (parameter b2 / 1000, sample value 1.1) in Edy, "Pacejka '94
+    /// parameters explained - a comprehensive guide",
     /// <http://www.edy.es/dev/docs/pacejka-94-parameters-explained-a-comprehensive-guide/>.
-    /// The 0.9 to 0.95 use factor is an engineering estimate, not a
-    /// measurement, so tune D against the measured stopping distance once the
-    /// full vehicle model runs.
     pub const NOMINAL_DRY: Self = Self {
         b: 10.0,
-        c: 1.9,
-        d: 1.15,
+        c: 1.75,
+        d: 1.245,
         e: 0.97,
     };
 
@@ -285,12 +279,31 @@ pub struct Tyre {
     /// distance. (A locked wheel keeps over 90 % of its sliding force down
     /// to about 0.5 m/s, since `kappa = -vx / v_min` there.)
     pub low_speed: f64,
+    /// Decay of friction with sliding speed (dimensionless), MF-Tyre's `LMUV`: the force
+    /// coefficient is divided by `1 + friction_speed_decay * Vs / V0`, with `Vs` the contact
+    /// patch's sliding speed and `V0` = [`FRICTION_REFERENCE_SPEED`]. Rubber grips less the
+    /// faster it slides, so a wheel locked at 40 m/s brakes less than the same wheel locked
+    /// at 5 m/s, while near the force peak (a few m/s of sliding) the tyre keeps nearly all
+    /// its grip. 0 turns it off.
+    pub friction_speed_decay: f64,
 }
+
+/// The reference speed `V0` of the friction decay with sliding speed (m/s): MF-Tyre's
+/// `LONGVL`, 16.7 m/s (60 km/h) in the usual property files.
+pub const FRICTION_REFERENCE_SPEED: f64 = 16.7;
 
 impl Tyre {
     /// The study's tyre: [`MagicFormula::NOMINAL_DRY`], road scale 0.71,
     /// free radius 0.261 m, vertical stiffness 310 N/mm, vertical damping
-    /// 3.1 N s/mm, rolling resistance 0.012, low-speed threshold 1.0 m/s.
+    /// 3.1 N s/mm, rolling resistance 0.012, low-speed threshold 1.0 m/s, friction decay
+    /// with sliding speed 0.12.
+    ///
+    /// The decay is not the study's (it gives none) but calibrated with D on scenario A:
+    /// without it no D matches both the measured distance and time (a D that stops in
+    /// 5.34 s stops in 108 m, not 111 m), because the CFD's drag and downforce add
+    /// grip at speed while the test car braked harder as it slowed. 0.12 means 11 % less
+    /// grip sliding at 60 km/h than at rest and 22 % less at 145 km/h, the order of the
+    /// speed gradient of locked-wheel skid tests on dry asphalt.
     pub const fn study_default() -> Self {
         Self {
             magic_formula: MagicFormula::NOMINAL_DRY,
@@ -300,6 +313,7 @@ impl Tyre {
             vertical_damping: 3100.0,
             rolling_resistance: 0.012,
             low_speed: 1.0,
+            friction_speed_decay: 0.12,
         }
     }
 
@@ -345,6 +359,13 @@ impl Tyre {
             return 0.0;
         }
         fz * self.road_magic_formula().force_coefficient(kappa)
+    }
+
+    /// Factor (dimensionless, in (0, 1]) on the longitudinal force of a contact patch sliding
+    /// at `slip_speed` (m/s, either sign): `1 / (1 + friction_speed_decay |Vs| / V0)` (see
+    /// [`Tyre::friction_speed_decay`]).
+    pub fn sliding_speed_factor(&self, slip_speed: f64) -> f64 {
+        1.0 / (1.0 + self.friction_speed_decay * slip_speed.abs() / FRICTION_REFERENCE_SPEED)
     }
 
     /// Rolling resistance force (N) along x at normal load `fz` (N) and
@@ -428,7 +449,7 @@ mod tests {
             let rel = (slope - mf.slip_stiffness()).abs() / mf.slip_stiffness();
             assert!(rel < 1e-6, "slope {slope} vs BCD {}", mf.slip_stiffness());
         }
-        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.9 * 1.15);
+        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.75 * 1.245);
     }
 
     #[test]
@@ -516,7 +537,7 @@ mod tests {
         assert!((0.05..=0.25).contains(&peak_slip), "peak slip {peak_slip}");
         assert!(peak > sliding, "locked tyre must brake less than at peak");
         assert!(sliding / peak > 0.7 && sliding / peak < 0.98);
-        assert!((peak - 0.71 * 1.15).abs() < 1e-9);
+        assert!((peak - 0.71 * 1.245).abs() < 1e-9);
     }
 
     #[test]
@@ -616,7 +637,7 @@ mod tests {
         let road = tyre.road_magic_formula();
         let kappa = -road.peak_slip();
         let fx = tyre.longitudinal_force(3000.0, kappa);
-        assert!((fx + 3000.0 * 0.71 * 1.15).abs() < 1e-9, "{fx}");
+        assert!((fx + 3000.0 * 0.71 * 1.245).abs() < 1e-9, "{fx}");
         // Friction scales the peak, not the slip stiffness.
         assert!((road.slip_stiffness() - tyre.magic_formula.slip_stiffness()).abs() < 1e-12);
         assert!(road.peak_slip() < tyre.magic_formula.peak_slip());

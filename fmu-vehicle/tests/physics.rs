@@ -100,7 +100,7 @@ fn steady_braking_transfers_load_and_pitches_as_the_analytic_model() {
 }
 
 #[test]
-fn wheels_locked_from_the_start_stop_in_v0_squared_over_two_mu_g() {
+fn wheels_locked_from_the_start_stop_as_the_sliding_friction_law_integrates() {
     let params = VehicleParameters {
         brake_ramp_time: 0.0,
         brake_torque_front: 10_000.0,
@@ -111,19 +111,34 @@ fn wheels_locked_from_the_start_stop_in_v0_squared_over_two_mu_g() {
         },
         ..VehicleParameters::default()
     };
+    // A locked wheel slides at the car's speed v, so the deceleration is
+    // mu g / (1 + decay v / V0): integrated from v0 to rest,
+    // distance = (v0^2 / 2 + decay v0^3 / (3 V0)) / (mu g) and
+    // time = (v0 + decay v0^2 / (2 V0)) / (mu g).
     let mu = params.tyre.road_magic_formula().sliding_coefficient();
+    let decay = params.tyre.friction_speed_decay / fmu_vehicle::tyre::FRICTION_REFERENCE_SPEED;
+    assert!(
+        decay > 0.0,
+        "the study's tyre loses grip with sliding speed"
+    );
     let v0 = params.initial_speed;
-    let expected = v0 * v0 / (2.0 * mu * GRAVITY);
+    let expected = (v0 * v0 / 2.0 + decay * v0.powi(3) / 3.0) / (mu * GRAVITY);
+    let expected_time = (v0 + decay * v0 * v0 / 2.0) / (mu * GRAVITY);
     let sim = run(params, 0.005, 20.0);
     assert!(sim.stopped);
     let distance = sim.state.x - sim.start_x;
     println!(
-        "sliding mu {mu:.5}: stopped after {distance:.3} m in {:.3} s, analytic {expected:.3} m",
+        "sliding mu {mu:.5}: stopped after {distance:.3} m in {:.3} s, analytic {expected:.3} m in {expected_time:.3} s",
         sim.time
     );
     assert!(
         (distance - expected).abs() < 0.005 * expected,
         "{distance} vs {expected}"
+    );
+    assert!(
+        (sim.time - expected_time).abs() < 0.01 * expected_time,
+        "{} vs {expected_time}",
+        sim.time
     );
 }
 

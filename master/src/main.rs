@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use master::import::Fmu;
 use master::run::{Outcome, RunOptions, default_out_dir, run};
-use master::system::{AlgorithmKind, Overrides, System};
+use master::system::{AlgorithmKind, Overrides, ParameterOverride, System};
 
 /// A headless FMI 2.0 Co-Simulation master.
 #[derive(Parser)]
@@ -62,6 +62,10 @@ enum Command {
         /// Jacobi: step every FMU on its own thread, however short its steps.
         #[arg(long)]
         parallel: bool,
+        /// Set a parameter or start value, replacing the file's (repeatable):
+        /// `--set flow.resolution=0.025`, `--set car.brake_mode=abs`.
+        #[arg(long = "set", value_name = "INSTANCE.VARIABLE=VALUE")]
+        set: Vec<ParameterOverride>,
         /// Print nothing but the summary.
         #[arg(long)]
         quiet: bool,
@@ -140,6 +144,7 @@ fn execute(cli: Cli) -> Result<()> {
             algorithm,
             sequential,
             parallel,
+            set,
             quiet,
             preload,
         } => {
@@ -158,6 +163,7 @@ fn execute(cli: Cli) -> Result<()> {
                     (_, true) => Some(master::system::Threads::Always),
                     _ => None,
                 },
+                parameters: set,
             };
             let resolved = System::load(&system, &overrides)?;
             let options = RunOptions {

@@ -139,6 +139,45 @@ pub struct Overrides {
     pub algorithm: Option<AlgorithmKind>,
     /// `--sequential` / `--parallel`: overrides `parallel`.
     pub threads: Option<Threads>,
+    /// `--set instance.variable=value`: parameters and start values that replace (or add to)
+    /// the file's, in the order given.
+    pub parameters: Vec<ParameterOverride>,
+}
+
+/// One `--set instance.variable=value` of the command line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterOverride {
+    /// The instance's name.
+    pub instance: String,
+    /// The variable's name.
+    pub variable: String,
+    /// The value, as TOML would read it (`0.025`, `true`, `"car"`); text that is not a TOML
+    /// value is taken as a string.
+    pub value: toml::Value,
+}
+
+impl std::str::FromStr for ParameterOverride {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        let (path, value) = text
+            .split_once('=')
+            .ok_or_else(|| format!("\"{text}\" is not instance.variable=value"))?;
+        let (instance, variable) = path
+            .trim()
+            .split_once('.')
+            .filter(|(i, v)| !i.is_empty() && !v.is_empty())
+            .ok_or_else(|| format!("\"{path}\" in \"{text}\" is not instance.variable"))?;
+        let value = value.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {value}"))
+            .ok()
+            .and_then(|mut table| table.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.to_owned()));
+        Ok(ParameterOverride {
+            instance: instance.to_owned(),
+            variable: variable.to_owned(),
+            value,
+        })
+    }
 }
 
 /// A variable of one instance, resolved against its model description.
@@ -317,14 +356,31 @@ impl Resolver<'_> {
                 fmu,
                 start_values: Vec::new(),
             };
-            for (name, value) in &instance.parameters {
+            let set_here = overrides
+                .parameters
+                .iter()
+                .filter(|o| o.instance == instance.name)
+                .map(|o| (&o.variable, &o.value));
+            for (name, value) in instance.parameters.iter().chain(set_here) {
                 let variable = find_variable(&spec, index, name)?;
                 let scalar = scalar(&spec, name);
                 check_settable_before_initialization(&variable, scalar)?;
                 let value = convert(&variable, scalar, &spec.fmu, value)?;
+                spec.start_values
+                    .retain(|s| s.variable.path != variable.path);
                 spec.start_values.push(StartValue { variable, value });
             }
             instances.push(spec);
+        }
+        if let Some(unknown) = overrides
+            .parameters
+            .iter()
+            .find(|o| !instances.iter().any(|i| i.name == o.instance))
+        {
+            return Err(format!(
+                "--set {}.{}: no instance \"{}\"",
+                unknown.instance, unknown.variable, unknown.instance
+            ));
         }
         let connections = resolve_connections(&instances, &parsed.connections)?;
         let mut signals: Vec<InputSignal> = Vec::new();

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{cosim, oscillator_fmu, repack, stderr, stdout, write_system};
+use common::{cosim, last_row, oscillator_fmu, repack, stderr, stdout, write_system};
 
 #[test]
 fn info_prints_the_model_and_its_variables() {
@@ -345,4 +345,60 @@ fn a_package_reexports_and_aliases_of_one_value_load() {
     );
     let output = cosim(&["info", fmu.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
+}
+
+#[test]
+fn set_replaces_a_parameter_of_the_file_and_names_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = write_system(
+        dir.path(),
+        r#"
+stop_time = 0.5
+step = 0.1
+[[instance]]
+name = "a"
+fmu = "{oscillator}"
+parameters = { x0 = 1.0, k = 0.0 }
+"#,
+    );
+    let out = dir.path().join("out");
+    let run_with = |set: &[&str]| {
+        let mut args = vec![
+            "run",
+            system.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        for s in set {
+            args.extend(["--set", s]);
+        }
+        cosim(&args)
+    };
+    // k = 0 and no damping: the mass stays at x0, which --set moves.
+    let output = run_with(&["a.x0=2.5", "a.v0 = 0"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let last = last_row(&out.join("results.csv"));
+    assert_eq!(last[1].parse::<f64>().unwrap(), 2.5, "{last:?}");
+
+    let output = run_with(&["b.x0=1"]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("--set b.x0: no instance \"b\""),
+        "{}",
+        stderr(&output)
+    );
+    let output = run_with(&["a.mass=1"]);
+    assert!(stderr(&output).contains("mass"), "{}", stderr(&output));
+    let output = run_with(&["a.x0"]);
+    assert!(
+        stderr(&output).contains("is not instance.variable=value"),
+        "{}",
+        stderr(&output)
+    );
+    let output = run_with(&["a.x0=fast"]);
+    assert!(
+        stderr(&output).contains("expected a number"),
+        "{}",
+        stderr(&output)
+    );
 }

@@ -3,7 +3,7 @@
 //! ours gives the same CSV as `cosim run` (to 1e-12 relative; in practice bit-identical) for
 //! every scenario, including one with a foreign FMU built by pythonfmu.
 
-use e2e::artifacts::{foreign_fmu, oscillator_fmu, vehicle_fmu, workspace_root};
+use e2e::artifacts::{flow_fmu, foreign_fmu, oscillator_fmu, vehicle_fmu, workspace_root};
 
 fn crosscheck(args: &[&str]) -> String {
     let (success, text) = e2e::python::run_script("crosscheck.py", args);
@@ -40,11 +40,21 @@ fn fmpy_validates_every_product_fmu() {
     assert!(fmus.len() >= 2, "{fmus:?}");
 }
 
+/// The study's braking scenarios with the CFD flow: minutes each as written, so they are
+/// cross-checked on a coarse grid over a short run instead.
+const CFD_BRAKING: [&str; 2] = [
+    "scenarios/braking-stationary.toml",
+    "scenarios/braking-moving-wing.toml",
+];
+
 #[test]
 fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
     foreign_fmu("QuasiSteadyAero");
     let cosim = env!("CARGO_BIN_EXE_cosim");
-    let scenarios = files("scenarios", "toml");
+    let scenarios: Vec<String> = files("scenarios", "toml")
+        .into_iter()
+        .filter(|f| !CFD_BRAKING.iter().any(|c| f.ends_with(c)))
+        .collect();
     let mut args = vec!["master", "--cosim", cosim];
     args.extend(scenarios.iter().map(String::as_str));
     let text = crosscheck(&args);
@@ -54,6 +64,39 @@ fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
         "every scenario: {text}"
     );
     assert!(scenarios.len() >= 8, "{scenarios:?}");
+}
+
+#[test]
+fn the_cfd_braking_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master() {
+    let _ = (vehicle_fmu(), flow_fmu());
+    let cosim = env!("CARGO_BIN_EXE_cosim");
+    let root = workspace_root();
+    let scenarios: Vec<String> = CFD_BRAKING
+        .iter()
+        .map(|s| root.join(s).to_string_lossy().into_owned())
+        .collect();
+    let mut args = vec![
+        "master",
+        "--cosim",
+        cosim,
+        "--stop-time",
+        "0.1",
+        "--set",
+        "flow.resolution=0.07",
+        "--set",
+        "flow.warmup_time=0.05",
+        "--set",
+        "flow.cache_dir=off",
+    ];
+    args.extend(scenarios.iter().map(String::as_str));
+    let text = crosscheck(&args);
+    assert_eq!(text.matches(" ok\n").count(), 2, "{text}");
+    for name in ["braking-stationary.toml", "braking-moving-wing.toml"] {
+        assert!(
+            text.contains(&format!("{name}: cosim vs FMPy FMU2Slave master, 21 rows")),
+            "{text}"
+        );
+    }
 }
 
 #[test]

@@ -6,7 +6,9 @@
 //! - `venv`: create `target/venv` with the pinned Python packages of `scripts/requirements.txt`;
 //! - `foreign-fmus`: build the third-party-tool FMUs of the cross-checks (pythonfmu) into
 //!   `target/fmu-foreign/`;
-//! - `demo`: the end-to-end run that exists today (see README);
+//! - `braking [--resolution DX]`: the study's emergency stop, scenario A and B with the CFD
+//!   flow, next to the experiment and each other (see [`braking`]);
+//! - `demo`: the FMUs in FMPy and small `cosim` runs (see README);
 //! - `test`: everything the tests need, then the whole test suite (the README's test command);
 //! - `lint`: `cargo fmt --check` and `cargo clippy -D warnings`;
 //! - `bench master [--steps N]`: the master's overhead next to direct C-ABI calls and FMPy;
@@ -16,8 +18,11 @@
 //! - `flow-grid [dx...]`: the car's loads at 40.31 m/s, wing at 0 and 50 degrees, on three
 //!   grids, and the 2D drag area behind the default effective width;
 //! - `flow-braking [dx] [s]`: the car's flow through a whole stop with a prescribed speed
-//!   history, moving body and wing: wall time, finiteness and step-to-step jumps.
+//!   history, moving body and wing: wall time, finiteness and step-to-step jumps;
+//! - `flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
+//!   coefficient map from steady CFD runs, into the Flow FMU's resources.
 
+mod braking;
 mod package;
 mod python;
 
@@ -87,6 +92,7 @@ fn main() -> Result<()> {
         Some("model-descriptions") => model_descriptions(&root),
         Some("venv") => python::ensure_venv(&root).map(|_| ()),
         Some("foreign-fmus") => foreign_fmus(&root),
+        Some("braking") => braking::braking(&root, &args[1..]),
         Some("demo") => demo(&root),
         Some("test") => test(&root, &args[1..]),
         Some("lint") => lint(&root),
@@ -94,9 +100,10 @@ fn main() -> Result<()> {
         Some("validate-flow") => flow_example(&root, "validate_flow", &args[1..]),
         Some("flow-grid") => flow_example(&root, "flow_grid", &args[1..]),
         Some("flow-braking") => flow_example(&root, "flow_braking", &args[1..]),
+        Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking>{}",
+                "usage: cargo xtask <braking|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()
@@ -129,7 +136,7 @@ pub fn run(dir: &Path, program: &str, args: &[&str], envs: &[(&str, &str)]) -> R
     Ok(())
 }
 
-fn cargo() -> String {
+pub fn cargo() -> String {
     std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }
 
@@ -145,6 +152,9 @@ fn model_descriptions(root: &Path) -> Result<()> {
                 fmu.package,
                 "--test",
                 "model_description",
+                "--",
+                // One test rewrites the XML that the others read.
+                "--test-threads=1",
             ],
             &[(fmi2::generate::UPDATE_ENV, "1")],
         )?;

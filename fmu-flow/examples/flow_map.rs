@@ -1,0 +1,153 @@
+//! `cargo xtask flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
+//! coefficient map, from steady CFD runs of the car configuration at the study's initial speed
+//! (40.31 m/s) on a grid of wing angle x pitch x heave that covers the braking runs (wing
+//! 0 to 50 degrees; pitch 0 to 0.03 rad nose-down, heave -15 mm to 0, which the coupled stop
+//! reaches). Each point develops from uniform flow for `--develop` s (default 1.5) and
+//! averages its loads over `--average` s (default 1.0) on the car's default grid, unless
+//! `--resolution` says otherwise. Writes `fmu-flow/resources/maps/car-quasi-steady.json`,
+//! which the Flow FMU packs and reads with `model = quasi-steady`.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use fmu_flow::kinematics::Kinematics;
+use fmu_flow::quasi_steady::{CoefficientMap, PartCoefficients, map_path, measure_point};
+use fmu_flow::simulation::FlowSettings;
+
+const SPEED: f64 = 40.31;
+const STEP: f64 = 0.005;
+const WING_DEG: [f64; 6] = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0];
+const PITCH: [f64; 2] = [0.0, 0.03];
+const HEAVE: [f64; 2] = [-0.015, 0.0];
+
+fn option(args: &[String], name: &str, default: f64) -> Result<f64> {
+    match args.iter().position(|a| a == name) {
+        None => Ok(default),
+        Some(i) => {
+            let text = args
+                .get(i + 1)
+                .with_context(|| format!("{name} needs a value"))?;
+            let value: f64 = text
+                .parse()
+                .with_context(|| format!("{name} {text}: not a number"))?;
+            if !(value > 0.0 && value.is_finite()) {
+                bail!("{name} {text}: must be positive");
+            }
+            Ok(value)
+        }
+    }
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let Some(unknown) = args
+        .iter()
+        .step_by(2)
+        .find(|a| !["--resolution", "--develop", "--average"].contains(&a.as_str()))
+    {
+        bail!("flow-map: unknown option {unknown} (use --resolution, --develop, --average)");
+    }
+    let resolution = option(&args, "--resolution", DEFAULT_RESOLUTION)?;
+    let develop = option(&args, "--develop", 1.5)?;
+    let average = option(&args, "--average", 1.0)?;
+    let resources = source_resources();
+    let car = CarDesign::load(&resources)?;
+    let mut map = CoefficientMap {
+        configuration: "car".into(),
+        resolution,
+        speed: SPEED,
+        develop_time: develop,
+        average_time: average,
+        wing_angle: WING_DEG.iter().map(|d| d.to_radians()).collect(),
+        pitch: PITCH.to_vec(),
+        heave: HEAVE.to_vec(),
+        body: PartCoefficients::default(),
+        wing: PartCoefficients::default(),
+    };
+    println!(
+        "car at {SPEED} m/s on a {resolution} m grid, {} points: {develop} s developing, {average} s averaged each",
+        map.len()
+    );
+    println!(
+        "{:>6} {:>7} {:>8} {:>9} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9}",
+        "wing",
+        "pitch",
+        "heave",
+        "wall (s)",
+        "Fx/q body",
+        "Fz/q",
+        "My/q",
+        "Fx/q wing",
+        "Fz/q",
+        "My/q"
+    );
+    let began = Instant::now();
+    for &wing_deg in &WING_DEG {
+        for &pitch in &PITCH {
+            for &heave in &HEAVE {
+                let k = Kinematics {
+                    speed: SPEED,
+                    wing_angle: wing_deg.to_radians(),
+                    pitch,
+                    heave,
+                    ..Kinematics::default()
+                };
+                let settings =
+                    FlowSettings::in_air(car.geometry(car.design_cg), resolution, 1.0, SPEED);
+                let started = Instant::now();
+                let c = measure_point(settings, &k, develop, average, STEP)?;
+                for (part, loads) in [(&mut map.body, c.body), (&mut map.wing, c.wing)] {
+                    part.fx.push(loads.fx);
+                    part.fz.push(loads.fz);
+                    part.my.push(loads.my);
+                }
+                println!(
+                    "{:>5.0}° {:>7.3} {:>8.3} {:>9.1} | {:>9.4} {:>9.4} {:>9.4} | {:>9.4} {:>9.4} {:>9.4}",
+                    wing_deg,
+                    pitch,
+                    heave,
+                    started.elapsed().as_secs_f64(),
+                    c.body.fx,
+                    c.body.fz,
+                    c.body.my,
+                    c.wing.fx,
+                    c.wing.fz,
+                    c.wing.my
+                );
+            }
+        }
+    }
+    let file = map_path(&resources, "car");
+    map.save(&file)?;
+    println!(
+        "wrote {} ({:.0} s); coefficients are per metre of span over q = rho V^2 / 2 (m, m^2)",
+        file.display(),
+        began.elapsed().as_secs_f64()
+    );
+    let q_width = 0.5 * 1.225 * SPEED * SPEED * car.effective_width;
+    println!(
+        "at {SPEED} m/s, design pitch and heave, times the {} m effective width:",
+        car.effective_width
+    );
+    println!(
+        "{:>6} {:>11} {:>15} {:>11} {:>15}",
+        "wing", "drag body", "downforce body", "drag wing", "downforce wing"
+    );
+    let design = (
+        PITCH.iter().position(|&p| p == 0.0).unwrap_or(0),
+        HEAVE.iter().position(|&h| h == 0.0).unwrap_or(0),
+    );
+    for (w, wing_deg) in WING_DEG.iter().enumerate() {
+        let i = map.index(w, design.0, design.1);
+        println!(
+            "{:>5.0}° {:>9.0} N {:>13.0} N {:>9.0} N {:>13.0} N",
+            wing_deg,
+            -map.body.fx[i] * q_width,
+            -map.body.fz[i] * q_width,
+            -map.wing.fx[i] * q_width,
+            -map.wing.fz[i] * q_width
+        );
+    }
+    Ok(())
+}

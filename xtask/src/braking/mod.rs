@@ -1,0 +1,179 @@
+//! `cargo xtask braking [--resolution DX]`: the study's emergency stop, scenario A (wing
+//! stationary) and B (wing swinging into its air-brake position), each the Vehicle FMU coupled
+//! with the Flow FMU's CFD by `cosim`. Prints scenario A next to the experiment and B next to
+//! A, and writes into `out/braking/`: each run's directory (`results.csv`, `run.json`, flow
+//! snapshots in `flow/`), `summary.json` and the plots.
+
+pub mod figures;
+pub mod plots;
+pub mod report;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use plotters::style::RGBColor;
+
+use figures::{BrakingFigures, Trajectory};
+
+/// One of the study's two scenarios.
+struct Scenario {
+    /// Key in `summary.json` and directory under `out/braking/`.
+    key: &'static str,
+    /// The system file, relative to the workspace root.
+    system: &'static str,
+    /// Legend label.
+    label: &'static str,
+    /// Line colour in the plots.
+    color: RGBColor,
+}
+
+const SCENARIOS: [Scenario; 2] = [
+    Scenario {
+        key: "stationary",
+        system: "scenarios/braking-stationary.toml",
+        label: "A: wing stationary",
+        color: RGBColor(31, 119, 180),
+    },
+    Scenario {
+        key: "moving_wing",
+        system: "scenarios/braking-moving-wing.toml",
+        label: "B: wing to 50 deg",
+        color: RGBColor(214, 39, 40),
+    },
+];
+
+/// Interval of the flow snapshots the Flow FMU writes (s).
+const SNAPSHOT_INTERVAL: f64 = 0.05;
+
+/// The snapshots kept, by number: the wing's swing (0 to 0.15 s), then every second.
+const SNAPSHOTS_KEPT: &[u32] = &[0, 1, 2, 3, 4, 10, 20, 40, 60, 80, 100];
+
+/// The command's options.
+struct Options {
+    /// `--resolution`: the flow's grid spacing (m); `None` keeps the Flow FMU's default.
+    resolution: Option<f64>,
+}
+
+fn parse(args: &[String]) -> Result<Options> {
+    let mut options = Options { resolution: None };
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--resolution" => {
+                let value = args
+                    .next()
+                    .context("--resolution needs a grid spacing in m")?;
+                let dx: f64 = value
+                    .parse()
+                    .ok()
+                    .filter(|dx: &f64| *dx > 0.0 && dx.is_finite())
+                    .with_context(|| format!("--resolution {value}: not a grid spacing in m"))?;
+                options.resolution = Some(dx);
+            }
+            other => bail!("cargo xtask braking: unknown option {other} (use --resolution DX)"),
+        }
+    }
+    Ok(options)
+}
+
+/// Runs the study; see the module docs.
+pub fn braking(root: &Path, args: &[String]) -> Result<()> {
+    let options = parse(args)?;
+    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
+    crate::run(
+        root,
+        &crate::cargo(),
+        &["build", "--quiet", "--release", "-p", "master"],
+        &[],
+    )?;
+    let out = root.join("out/braking");
+    let mut runs = Vec::new();
+    for scenario in &SCENARIOS {
+        let dir = out.join(scenario.key);
+        println!("\ncosim: {} ({})", scenario.label, scenario.system);
+        let started = Instant::now();
+        run_scenario(root, scenario, &dir, &options)?;
+        prune_snapshots(&dir.join("flow"))?;
+        println!("  {:.0} s of wall time", started.elapsed().as_secs_f64());
+        let csv = dir.join("results.csv");
+        let run = Trajectory::from_csv(&csv)?;
+        let figures = BrakingFigures::of(&run).with_context(|| format!("{}", csv.display()))?;
+        runs.push((run, figures));
+    }
+    let (a, b) = (&runs[0].1, &runs[1].1);
+    report::write_summary(
+        &out,
+        &report::Summary {
+            stationary: a,
+            moving_wing: b,
+        },
+    )?;
+    let series: Vec<plots::Series> = SCENARIOS
+        .iter()
+        .zip(&runs)
+        .map(|(s, (run, _))| plots::Series {
+            label: s.label,
+            run,
+            color: s.color,
+        })
+        .collect();
+    let plotted = plots::write_all(&out, &series)?;
+    println!();
+    print!("{}", report::against_experiment(a));
+    println!();
+    print!("{}", report::a_against_b(a, b));
+    println!("\nwrote {}", out.join("summary.json").display());
+    for file in plotted {
+        println!("wrote {}", file.display());
+    }
+    for scenario in &SCENARIOS {
+        println!(
+            "flow snapshots: {}",
+            out.join(scenario.key).join("flow").display()
+        );
+    }
+    Ok(())
+}
+
+/// Runs one scenario with `cosim` into `dir`, with the flow's snapshots in `dir/flow`.
+fn run_scenario(root: &Path, scenario: &Scenario, dir: &Path, options: &Options) -> Result<()> {
+    let flow_dir = dir.join("flow");
+    if flow_dir.exists() {
+        std::fs::remove_dir_all(&flow_dir)
+            .with_context(|| format!("cannot clear {}", flow_dir.display()))?;
+    }
+    let mut sets = vec![
+        format!("flow.output_dir={}", flow_dir.display()),
+        format!("flow.output_interval={SNAPSHOT_INTERVAL}"),
+    ];
+    if let Some(dx) = options.resolution {
+        sets.push(format!("flow.resolution={dx}"));
+    }
+    let cosim: PathBuf = root.join("target/release/cosim");
+    let dir_text = dir.to_string_lossy();
+    let mut args = vec!["run", scenario.system, "--out", &dir_text];
+    for set in &sets {
+        args.extend(["--set", set]);
+    }
+    crate::run(root, &cosim.to_string_lossy(), &args, &[])
+}
+
+/// Deletes the flow snapshots not in [`SNAPSHOTS_KEPT`].
+fn prune_snapshots(dir: &Path) -> Result<()> {
+    let entries =
+        std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
+    for entry in entries {
+        let path = entry?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let number = name
+            .strip_prefix("flow-")
+            .and_then(|rest| rest.get(..5))
+            .and_then(|digits| digits.parse::<u32>().ok());
+        if number.is_some_and(|n| !SNAPSHOTS_KEPT.contains(&n)) {
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove {}", path.display()))?;
+        }
+    }
+    Ok(())
+}
