@@ -16,6 +16,7 @@ const STEP: f64 = 0.005;
 const CONFIGURATION: u32 = 0;
 const OUTPUT_DIR: u32 = 1;
 const CACHE_DIR: u32 = 2;
+const MODEL: u32 = 3;
 
 /// A coarse beam (5 cells per edge) in a small domain, not yet initialized.
 fn coarse<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
@@ -163,6 +164,96 @@ fn a_car_without_its_wing_file_fails_initialization_and_names_the_file() {
     std::fs::remove_file(&wing).expect("the packaged wing outline");
     let instance = coarse_car(&fmu, "car");
     assert_initialization_fails(&instance, &format!("car geometry file {}", wing.display()));
+}
+
+/// The quasi-steady car at `speed`, initialized.
+fn quasi_steady_car<'a>(fmu: &'a LoadedFmu, speed: f64) -> Instance<'a> {
+    let instance = instantiate(fmu, "quasi-steady");
+    assert_eq!(
+        instance.set_string(&[CONFIGURATION], &["car"]),
+        fmi2Status::OK
+    );
+    assert_eq!(
+        instance.set_string(&[MODEL], &["quasi-steady"]),
+        fmi2Status::OK
+    );
+    instance.set_reals(&[("speed", speed)]);
+    instance.initialize(0.0, None);
+    instance
+}
+
+#[test]
+fn the_quasi_steady_car_gives_its_maps_coefficients_times_the_dynamic_pressure() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let read = |path: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(fmu.dir.join(path)).expect(path);
+        serde_json::from_str(&text).expect(path)
+    };
+    let map = read("resources/maps/car-quasi-steady.json");
+    let width = read("resources/geometry/car.json")["effective_width_m"]
+        .as_f64()
+        .expect("the effective width");
+    let axis = |name: &str| -> Vec<f64> {
+        map[name]
+            .as_array()
+            .expect(name)
+            .iter()
+            .filter_map(|v| v.as_f64())
+            .collect()
+    };
+    let (wings, pitches, heaves) = (axis("wing_angle"), axis("pitch"), axis("heave"));
+    let at_zero = |axis: &[f64]| axis.iter().position(|&v| v == 0.0).expect("a node at 0");
+    // The design state is a node: wing, pitch and heave 0.
+    let node =
+        (at_zero(&wings) * pitches.len() + at_zero(&pitches)) * heaves.len() + at_zero(&heaves);
+    let coefficient = |part: &str, load: &str| map[part][load][node].as_f64().expect(load);
+    let instance = quasi_steady_car(&fmu, 30.0);
+    assert_eq!(instance.do_step(0.0, STEP), fmi2Status::OK);
+    let q_width = 0.5 * 1.225 * 30.0 * 30.0 * width;
+    let names = [
+        "Fx_body", "Fz_body", "My_body", "Fx_wing", "Fz_wing", "My_wing",
+    ];
+    let loads = instance.reals(&names);
+    for ((name, value), (part, load)) in names.iter().zip(&loads).zip([
+        ("body", "fx"),
+        ("body", "fz"),
+        ("body", "my"),
+        ("wing", "fx"),
+        ("wing", "fz"),
+        ("wing", "my"),
+    ]) {
+        let expected = coefficient(part, load) * q_width;
+        assert!(
+            (value - expected).abs() < 1e-9 * expected.abs().max(1.0),
+            "{name}: {value} vs {expected}"
+        );
+    }
+    assert!(loads[0] < 0.0, "drag is a negative Fx: {loads:?}");
+    // Half the speed: a quarter of the loads, at once (no flow to catch up).
+    instance.set_reals(&[("speed", 15.0)]);
+    assert_eq!(instance.do_step(STEP, STEP), fmi2Status::OK);
+    let slower = instance.reals(&names);
+    for (slow, fast) in slower.iter().zip(&loads) {
+        assert!(
+            (4.0 * slow - fast).abs() < 1e-9 * fast.abs().max(1.0),
+            "{slow} vs {fast}"
+        );
+    }
+    assert_eq!(instance.reals(&["lattice_time_step"]), vec![0.0]);
+}
+
+#[test]
+fn an_unknown_model_and_a_configuration_without_a_map_are_named() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let unknown = coarse(&fmu, "lbm");
+    assert_eq!(unknown.set_string(&[MODEL], &["lbm"]), fmi2Status::OK);
+    assert_initialization_fails(
+        &unknown,
+        "model = \"lbm\" is unknown: use cfd or quasi-steady",
+    );
+    let beam = coarse(&fmu, "beam");
+    assert_eq!(beam.set_string(&[MODEL], &["quasi-steady"]), fmi2Status::OK);
+    assert_initialization_fails(&beam, "configuration beam has no coefficient map");
 }
 
 #[test]

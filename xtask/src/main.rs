@@ -8,6 +8,8 @@
 //!   `target/fmu-foreign/`;
 //! - `braking [--resolution DX]`: the study's emergency stop, scenario A and B with the CFD
 //!   flow, next to the experiment and each other (see [`braking`]);
+//! - `beam [--stop-time T] [--resolution DX]`: the study's beam rig, its oscillation frequency
+//!   and peak-to-peak amplitude (see [`beam`]);
 //! - `demo`: the FMUs in FMPy and small `cosim` runs (see README);
 //! - `test`: everything the tests need, then the whole test suite (the README's test command);
 //! - `lint`: `cargo fmt --check` and `cargo clippy -D warnings`;
@@ -22,7 +24,9 @@
 //! - `flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
 //!   coefficient map from steady CFD runs, into the Flow FMU's resources.
 
+mod beam;
 mod braking;
+mod chart;
 mod package;
 mod python;
 
@@ -93,6 +97,7 @@ fn main() -> Result<()> {
         Some("venv") => python::ensure_venv(&root).map(|_| ()),
         Some("foreign-fmus") => foreign_fmus(&root),
         Some("braking") => braking::braking(&root, &args[1..]),
+        Some("beam") => beam::beam(&root, &args[1..]),
         Some("demo") => demo(&root),
         Some("test") => test(&root, &args[1..]),
         Some("lint") => lint(&root),
@@ -103,7 +108,7 @@ fn main() -> Result<()> {
         Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <braking|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking|flow-map>{}",
+                "usage: cargo xtask <braking|beam|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()
@@ -229,7 +234,7 @@ fn demo(root: &Path) -> Result<()> {
 }
 
 /// The named columns of a results CSV, row by row.
-fn read_columns(csv: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
+pub fn read_columns(csv: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
     let text =
         std::fs::read_to_string(csv).with_context(|| format!("cannot read {}", csv.display()))?;
     let mut lines = text.lines();

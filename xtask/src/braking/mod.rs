@@ -1,8 +1,10 @@
-//! `cargo xtask braking [--resolution DX]`: the study's emergency stop, scenario A (wing
-//! stationary) and B (wing swinging into its air-brake position), each the Vehicle FMU coupled
-//! with the Flow FMU's CFD by `cosim`. Prints scenario A next to the experiment and B next to
-//! A, and writes into `out/braking/`: each run's directory (`results.csv`, `run.json`, flow
-//! snapshots in `flow/`), `summary.json` and the plots.
+//! `cargo xtask braking [--resolution DX | --quasi-steady]`: the study's emergency stop,
+//! scenario A (wing stationary) and B (wing swinging into its air-brake position), each the
+//! Vehicle FMU coupled with the Flow FMU's CFD by `cosim`. Prints scenario A next to the
+//! experiment and B next to A, and writes into `out/braking/`: each run's directory
+//! (`results.csv`, `run.json`, flow snapshots in `flow/`), `summary.json` and the plots.
+//! `--quasi-steady` runs the scenarios' quasi-steady variants instead (the Flow FMU's
+//! coefficient map, seconds rather than minutes) into `out/braking-quasi-steady/`.
 
 pub mod figures;
 pub mod plots;
@@ -20,8 +22,10 @@ use figures::{BrakingFigures, Trajectory};
 struct Scenario {
     /// Key in `summary.json` and directory under `out/braking/`.
     key: &'static str,
-    /// The system file, relative to the workspace root.
+    /// The system file with the CFD flow, relative to the workspace root.
     system: &'static str,
+    /// Its quasi-steady variant.
+    quasi_steady: &'static str,
     /// Legend label.
     label: &'static str,
     /// Line colour in the plots.
@@ -32,12 +36,14 @@ const SCENARIOS: [Scenario; 2] = [
     Scenario {
         key: "stationary",
         system: "scenarios/braking-stationary.toml",
+        quasi_steady: "scenarios/braking-stationary-quasi-steady.toml",
         label: "A: wing stationary",
         color: RGBColor(31, 119, 180),
     },
     Scenario {
         key: "moving_wing",
         system: "scenarios/braking-moving-wing.toml",
+        quasi_steady: "scenarios/braking-moving-wing-quasi-steady.toml",
         label: "B: wing to 50 deg",
         color: RGBColor(214, 39, 40),
     },
@@ -53,10 +59,15 @@ const SNAPSHOTS_KEPT: &[u32] = &[0, 1, 2, 3, 4, 10, 20, 40, 60, 80, 100];
 struct Options {
     /// `--resolution`: the flow's grid spacing (m); `None` keeps the Flow FMU's default.
     resolution: Option<f64>,
+    /// `--quasi-steady`: the scenarios' quasi-steady variants.
+    quasi_steady: bool,
 }
 
 fn parse(args: &[String]) -> Result<Options> {
-    let mut options = Options { resolution: None };
+    let mut options = Options {
+        resolution: None,
+        quasi_steady: false,
+    };
     let mut args = args.iter();
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -71,8 +82,14 @@ fn parse(args: &[String]) -> Result<Options> {
                     .with_context(|| format!("--resolution {value}: not a grid spacing in m"))?;
                 options.resolution = Some(dx);
             }
-            other => bail!("cargo xtask braking: unknown option {other} (use --resolution DX)"),
+            "--quasi-steady" => options.quasi_steady = true,
+            other => bail!(
+                "cargo xtask braking: unknown option {other} (use --resolution DX or --quasi-steady)"
+            ),
         }
+    }
+    if options.quasi_steady && options.resolution.is_some() {
+        bail!("cargo xtask braking: --resolution is for the CFD runs, not --quasi-steady");
     }
     Ok(options)
 }
@@ -87,14 +104,25 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
         &["build", "--quiet", "--release", "-p", "master"],
         &[],
     )?;
-    let out = root.join("out/braking");
+    let out = root.join(if options.quasi_steady {
+        "out/braking-quasi-steady"
+    } else {
+        "out/braking"
+    });
     let mut runs = Vec::new();
     for scenario in &SCENARIOS {
         let dir = out.join(scenario.key);
-        println!("\ncosim: {} ({})", scenario.label, scenario.system);
+        let system = if options.quasi_steady {
+            scenario.quasi_steady
+        } else {
+            scenario.system
+        };
+        println!("\ncosim: {} ({system})", scenario.label);
         let started = Instant::now();
-        run_scenario(root, scenario, &dir, &options)?;
-        prune_snapshots(&dir.join("flow"))?;
+        run_scenario(root, system, &dir, &options)?;
+        if !options.quasi_steady {
+            prune_snapshots(&dir.join("flow"))?;
+        }
         println!("  {:.0} s of wall time", started.elapsed().as_secs_f64());
         let csv = dir.join("results.csv");
         let run = Trajectory::from_csv(&csv)?;
@@ -127,32 +155,35 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
     for file in plotted {
         println!("wrote {}", file.display());
     }
-    for scenario in &SCENARIOS {
-        println!(
-            "flow snapshots: {}",
-            out.join(scenario.key).join("flow").display()
-        );
+    if !options.quasi_steady {
+        for scenario in &SCENARIOS {
+            println!(
+                "flow snapshots: {}",
+                out.join(scenario.key).join("flow").display()
+            );
+        }
     }
     Ok(())
 }
 
-/// Runs one scenario with `cosim` into `dir`, with the flow's snapshots in `dir/flow`.
-fn run_scenario(root: &Path, scenario: &Scenario, dir: &Path, options: &Options) -> Result<()> {
+/// Runs one system file with `cosim` into `dir`, with the CFD flow's snapshots in `dir/flow`.
+fn run_scenario(root: &Path, system: &str, dir: &Path, options: &Options) -> Result<()> {
     let flow_dir = dir.join("flow");
     if flow_dir.exists() {
         std::fs::remove_dir_all(&flow_dir)
             .with_context(|| format!("cannot clear {}", flow_dir.display()))?;
     }
-    let mut sets = vec![
-        format!("flow.output_dir={}", flow_dir.display()),
-        format!("flow.output_interval={SNAPSHOT_INTERVAL}"),
-    ];
+    let mut sets = Vec::new();
+    if !options.quasi_steady {
+        sets.push(format!("flow.output_dir={}", flow_dir.display()));
+        sets.push(format!("flow.output_interval={SNAPSHOT_INTERVAL}"));
+    }
     if let Some(dx) = options.resolution {
         sets.push(format!("flow.resolution={dx}"));
     }
     let cosim: PathBuf = root.join("target/release/cosim");
     let dir_text = dir.to_string_lossy();
-    let mut args = vec!["run", scenario.system, "--out", &dir_text];
+    let mut args = vec!["run", system, "--out", &dir_text];
     for set in &sets {
         args.extend(["--set", set]);
     }

@@ -1,0 +1,226 @@
+//! `cargo xtask beam [--stop-time T] [--resolution DX]`: the study's beam rig
+//! (`scenarios/beam-rig.toml`, the Flow FMU's square beam at 4 m/s on the Oscillator FMU's
+//! springs) run long enough for a steady oscillation; reports the beam's oscillation frequency
+//! and peak-to-peak amplitude after the start-up, and writes `out/beam/`: the run's
+//! `results.csv`, `summary.json` (`frequency_hz`, `amplitude_pp_m`, ...) and `beam.png`.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail, ensure};
+use plotters::style::RGBColor;
+use serde::Serialize;
+
+use crate::chart::{self, Line, Panel};
+
+/// The rig's system file, relative to the workspace root.
+const SYSTEM: &str = "scenarios/beam-rig.toml";
+
+/// Start-up left out of the analysis (s): the flow's shedding develops and the springs'
+/// transient (damping ratio 0.55 at 2.5 Hz) dies out within it.
+pub const SETTLE: f64 = 1.0;
+
+/// The beam's steady oscillation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Oscillation {
+    /// Frequency (Hz), from the upward crossings of the mean.
+    pub frequency_hz: f64,
+    /// Mean over the cycles of each cycle's peak-to-peak displacement (m).
+    pub amplitude_pp_m: f64,
+    /// Whole cycles the figures are taken over.
+    pub cycles: usize,
+    /// The analysed time window (s).
+    pub window_s: (f64, f64),
+}
+
+/// The oscillation of `x` (m) over `time` (s) from `from` on: cycles run between upward
+/// crossings of the window's mean (linearly interpolated).
+pub fn oscillation(time: &[f64], x: &[f64], from: f64) -> Result<Oscillation> {
+    let start = time.iter().position(|&t| t >= from).unwrap_or(time.len());
+    let (time, x) = (&time[start..], &x[start..x.len().min(time.len() + start)]);
+    ensure!(
+        time.len() >= 4,
+        "fewer than 4 samples after {from} s: run longer (--stop-time)"
+    );
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let mut crossings = Vec::new();
+    for i in 1..x.len() {
+        let (a, b) = (x[i - 1] - mean, x[i] - mean);
+        if a < 0.0 && b >= 0.0 {
+            crossings.push((i, time[i - 1] + (time[i] - time[i - 1]) * (-a) / (b - a)));
+        }
+    }
+    if crossings.len() < 3 {
+        bail!(
+            "{} upward crossings of the mean between {from} and {} s: not a steady oscillation (run longer with --stop-time)",
+            crossings.len(),
+            time[time.len() - 1]
+        );
+    }
+    let cycles = crossings.len() - 1;
+    let period = (crossings[cycles].1 - crossings[0].1) / cycles as f64;
+    let peak_to_peak: f64 = crossings
+        .windows(2)
+        .map(|pair| {
+            let cycle = &x[pair[0].0..pair[1].0];
+            let (low, high) = cycle
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+            high - low
+        })
+        .sum::<f64>()
+        / cycles as f64;
+    Ok(Oscillation {
+        frequency_hz: 1.0 / period,
+        amplitude_pp_m: peak_to_peak,
+        cycles,
+        window_s: (time[0], time[time.len() - 1]),
+    })
+}
+
+/// `summary.json` of the rig.
+#[derive(Serialize)]
+struct Summary {
+    #[serde(flatten)]
+    oscillation: Oscillation,
+    /// Mean drag on the beam over the window (N).
+    mean_drag_n: f64,
+    /// Root-mean-square lift over the window (N).
+    lift_rms_n: f64,
+}
+
+/// Runs the rig; see the module docs.
+pub fn beam(root: &Path, args: &[String]) -> Result<()> {
+    let mut sets: Vec<String> = Vec::new();
+    let mut stop_time: Option<String> = None;
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
+        let mut value = |name: &str| -> Result<String> {
+            let text = args
+                .next()
+                .with_context(|| format!("{name} needs a value"))?;
+            let number: f64 = text
+                .parse()
+                .with_context(|| format!("{name} {text}: not a number"))?;
+            ensure!(
+                number > 0.0 && number.is_finite(),
+                "{name} {text}: must be positive"
+            );
+            Ok(text.clone())
+        };
+        match arg.as_str() {
+            "--stop-time" => stop_time = Some(value("--stop-time")?),
+            "--resolution" => sets.push(format!("flow.resolution={}", value("--resolution")?)),
+            other => bail!(
+                "cargo xtask beam: unknown option {other} (use --stop-time T, --resolution DX)"
+            ),
+        }
+    }
+    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
+    crate::run(
+        root,
+        &crate::cargo(),
+        &["build", "--quiet", "--release", "-p", "master"],
+        &[],
+    )?;
+    let out = root.join("out/beam");
+    let out_text = out.to_string_lossy();
+    let mut command = vec!["run", SYSTEM, "--out", &out_text];
+    if let Some(stop) = &stop_time {
+        command.extend(["--stop-time", stop]);
+    }
+    for set in &sets {
+        command.extend(["--set", set]);
+    }
+    println!("\ncosim: the beam rig ({SYSTEM})");
+    crate::run(
+        root,
+        &root.join("target/release/cosim").to_string_lossy(),
+        &command,
+        &[],
+    )?;
+    let csv = out.join("results.csv");
+    let rows = crate::read_columns(&csv, &["time", "beam.x", "flow.Fx", "flow.Fz"])?;
+    let column = |i: usize| -> Vec<f64> { rows.iter().map(|r| r[i]).collect() };
+    let (time, x, fx, fz) = (column(0), column(1), column(2), column(3));
+    let found = oscillation(&time, &x, SETTLE).with_context(|| format!("{}", csv.display()))?;
+    let window: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= SETTLE).collect();
+    let count = window.len().max(1) as f64;
+    let summary = Summary {
+        mean_drag_n: -window.iter().map(|&i| fx[i]).sum::<f64>() / count,
+        lift_rms_n: (window.iter().map(|&i| fz[i] * fz[i]).sum::<f64>() / count).sqrt(),
+        oscillation: found.clone(),
+    };
+    let json = out.join("summary.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n")
+        .with_context(|| format!("cannot write {}", json.display()))?;
+    let line = |label: &str, color: RGBColor, values: &[f64], scale: f64| Line {
+        label: label.into(),
+        color,
+        points: time
+            .iter()
+            .zip(values)
+            .map(|(&t, &v)| (t, scale * v))
+            .collect(),
+    };
+    let plot = chart::draw(
+        &out.join("beam.png"),
+        &[
+            Panel {
+                title: "Beam displacement across the stream".into(),
+                y_label: "displacement (mm)".into(),
+                lines: vec![line("beam.x", RGBColor(31, 119, 180), &x, 1000.0)],
+            },
+            Panel {
+                title: "Loads on the beam".into(),
+                y_label: "force (N)".into(),
+                lines: vec![
+                    line("lift, Fz", RGBColor(214, 39, 40), &fz, 1.0),
+                    line("drag, -Fx", RGBColor(44, 160, 44), &fx, -1.0),
+                ],
+            },
+        ],
+    )?;
+    println!(
+        "\nBeam rig at 4 m/s, from {:.2} to {:.2} s ({} cycles):",
+        found.window_s.0, found.window_s.1, found.cycles
+    );
+    println!("  oscillation frequency      {:.3} Hz", found.frequency_hz);
+    println!(
+        "  peak-to-peak amplitude     {:.3} mm",
+        1000.0 * found.amplitude_pp_m
+    );
+    println!("  mean drag                  {:.4} N", summary.mean_drag_n);
+    println!("  rms lift                   {:.4} N", summary.lift_rms_n);
+    println!("wrote {}\nwrote {}", json.display(), plot.display());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sine_after_a_transient_gives_its_frequency_and_peak_to_peak() {
+        let time: Vec<f64> = (0..4000).map(|n| n as f64 * 0.001).collect();
+        let x: Vec<f64> = time
+            .iter()
+            .map(|&t| {
+                let transient = if t < 1.0 { 0.01 * (1.0 - t) } else { 0.0 };
+                0.002 + transient + 0.0015 * (2.0 * std::f64::consts::PI * 7.0 * t).sin()
+            })
+            .collect();
+        let found = oscillation(&time, &x, 1.0).unwrap();
+        assert!((found.frequency_hz - 7.0).abs() < 1e-3, "{found:?}");
+        assert!((found.amplitude_pp_m - 0.003).abs() < 1e-6, "{found:?}");
+        assert_eq!(found.cycles, 20);
+    }
+
+    #[test]
+    fn a_beam_at_rest_is_not_an_oscillation() {
+        let time: Vec<f64> = (0..100).map(|n| n as f64 * 0.01).collect();
+        let error = oscillation(&time, &vec![0.0; 100], 0.5)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("0 upward crossings"), "{error}");
+    }
+}
