@@ -40,11 +40,27 @@ fn fmpy_validates_every_product_fmu() {
     assert!(fmus.len() >= 2, "{fmus:?}");
 }
 
-/// The study's braking scenarios with the CFD flow: minutes each as written, so they are
-/// cross-checked on a coarse grid over a short run instead.
-const CFD_BRAKING: [&str; 2] = [
-    "scenarios/braking-stationary.toml",
-    "scenarios/braking-moving-wing.toml",
+/// The scenarios whose CFD flow takes minutes as written (the study's braking runs and the
+/// beam rig on its fine grid), each with the short, coarse settings it is cross-checked with
+/// instead.
+const LONG_CFD: [(&str, &[&str]); 3] = [
+    (
+        "scenarios/braking-stationary.toml",
+        &[
+            "flow.resolution=0.07",
+            "flow.warmup_time=0.05",
+            "flow.cache_dir=off",
+        ],
+    ),
+    (
+        "scenarios/braking-moving-wing.toml",
+        &[
+            "flow.resolution=0.07",
+            "flow.warmup_time=0.05",
+            "flow.cache_dir=off",
+        ],
+    ),
+    ("scenarios/beam-rig.toml", &["flow.resolution=0.005"]),
 ];
 
 #[test]
@@ -53,7 +69,7 @@ fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
     let cosim = env!("CARGO_BIN_EXE_cosim");
     let scenarios: Vec<String> = files("scenarios", "toml")
         .into_iter()
-        .filter(|f| !CFD_BRAKING.iter().any(|c| f.ends_with(c)))
+        .filter(|f| !LONG_CFD.iter().any(|(long, _)| f.ends_with(long)))
         .collect();
     let mut args = vec!["master", "--cosim", cosim];
     args.extend(scenarios.iter().map(String::as_str));
@@ -63,37 +79,26 @@ fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
         scenarios.len(),
         "every scenario: {text}"
     );
-    assert!(scenarios.len() >= 8, "{scenarios:?}");
+    assert!(scenarios.len() >= 10, "{scenarios:?}");
 }
 
 #[test]
-fn the_cfd_braking_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master() {
-    let _ = (vehicle_fmu(), flow_fmu());
+fn the_long_cfd_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master() {
+    let _ = (vehicle_fmu(), flow_fmu(), oscillator_fmu());
     let cosim = env!("CARGO_BIN_EXE_cosim");
-    let root = workspace_root();
-    let scenarios: Vec<String> = CFD_BRAKING
-        .iter()
-        .map(|s| root.join(s).to_string_lossy().into_owned())
-        .collect();
-    let mut args = vec![
-        "master",
-        "--cosim",
-        cosim,
-        "--stop-time",
-        "0.1",
-        "--set",
-        "flow.resolution=0.07",
-        "--set",
-        "flow.warmup_time=0.05",
-        "--set",
-        "flow.cache_dir=off",
-    ];
-    args.extend(scenarios.iter().map(String::as_str));
-    let text = crosscheck(&args);
-    assert_eq!(text.matches(" ok\n").count(), 2, "{text}");
-    for name in ["braking-stationary.toml", "braking-moving-wing.toml"] {
+    for (scenario, sets) in LONG_CFD {
+        let system = workspace_root().join(scenario);
+        let system = system.to_string_lossy();
+        let mut args = vec!["master", "--cosim", cosim, "--stop-time", "0.1"];
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        args.push(&system);
+        let text = crosscheck(&args);
+        let name = scenario.trim_start_matches("scenarios/");
         assert!(
-            text.contains(&format!("{name}: cosim vs FMPy FMU2Slave master, 21 rows")),
+            text.contains(&format!("{name}: cosim vs FMPy FMU2Slave master, 21 rows"))
+                && text.contains(" ok\n"),
             "{text}"
         );
     }

@@ -10,6 +10,8 @@
 //!   flow, next to the experiment and each other (see [`braking`]);
 //! - `beam [--stop-time T] [--resolution DX]`: the study's beam rig, its oscillation frequency
 //!   and peak-to-peak amplitude (see [`beam`]);
+//! - `coupling-study`: scenario A and B (CFD, coarse, and quasi-steady) and the beam rig with
+//!   Jacobi and Gauss-Seidel at four steps (see [`coupling_study`]);
 //! - `demo`: the FMUs in FMPy and small `cosim` runs (see README);
 //! - `test`: everything the tests need, then the whole test suite (the README's test command);
 //! - `lint`: `cargo fmt --check` and `cargo clippy -D warnings`;
@@ -27,6 +29,7 @@
 mod beam;
 mod braking;
 mod chart;
+mod coupling_study;
 mod package;
 mod python;
 
@@ -98,6 +101,7 @@ fn main() -> Result<()> {
         Some("foreign-fmus") => foreign_fmus(&root),
         Some("braking") => braking::braking(&root, &args[1..]),
         Some("beam") => beam::beam(&root, &args[1..]),
+        Some("coupling-study") => coupling_study::coupling_study(&root, &args[1..]),
         Some("demo") => demo(&root),
         Some("test") => test(&root, &args[1..]),
         Some("lint") => lint(&root),
@@ -108,7 +112,7 @@ fn main() -> Result<()> {
         Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <braking|beam|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking|flow-map>{}",
+                "usage: cargo xtask <braking|beam|coupling-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|validate-flow|flow-grid|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()

@@ -146,13 +146,13 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
             color: s.color,
         })
         .collect();
-    let plotted = plots::write_all(&out, &series)?;
     println!();
     print!("{}", report::against_experiment(a));
     println!();
     print!("{}", report::a_against_b(a, b));
     println!("\nwrote {}", out.join("summary.json").display());
-    for file in plotted {
+    // Last, so a machine without the labels' font still gets the figures first.
+    for file in plots::write_all(&out, &series)? {
         println!("wrote {}", file.display());
     }
     if !options.quasi_steady {

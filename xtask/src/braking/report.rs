@@ -151,7 +151,8 @@ pub fn a_against_b(a: &BrakingFigures, b: &BrakingFigures) -> String {
         ),
     ];
     for (label, a, b, digits) in rows {
-        let percent = if a.abs() > 1e-12 {
+        // A change against a base a tenth the size of the new value says nothing useful.
+        let percent = if a.abs() > 1e-12 && a.abs() >= 0.1 * b.abs() {
             format!("{:>8.1}%", 100.0 * (b - a) / a.abs())
         } else {
             format!("{:>9}", "-")

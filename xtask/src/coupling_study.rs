@@ -1,0 +1,207 @@
+//! `cargo xtask coupling-study`: how much the coupling scheme and step change the study's
+//! answers. Scenario A and B (CFD on a coarse 70 mm grid, and their quasi-steady variants) and
+//! the beam rig (CFD on a 5 mm grid) run with Jacobi and Gauss-Seidel at communication steps
+//! of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
+//! and max downforce (the beam: frequency and peak-to-peak amplitude) with the difference to
+//! the finest Gauss-Seidel run; writes every run under `out/coupling-study/` and the tables
+//! as `out/coupling-study/summary.json`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+
+use crate::beam::{SETTLE, oscillation};
+use crate::braking::figures::{BrakingFigures, Trajectory};
+
+/// Communication steps (s), coarsest first; the last is the reference.
+const STEPS: [f64; 4] = [0.02, 0.01, 0.005, 0.0025];
+
+/// The algorithms, the reference last.
+const ALGORITHMS: [&str; 2] = ["jacobi", "gauss-seidel"];
+
+/// What a system's runs are measured by.
+#[derive(Clone, Copy)]
+enum Kind {
+    Braking,
+    Beam,
+}
+
+/// One system of the study.
+struct Study {
+    /// Key in `summary.json` and directory.
+    key: &'static str,
+    /// The system file.
+    system: &'static str,
+    /// Parameters set on top of the file.
+    sets: &'static [&'static str],
+    kind: Kind,
+}
+
+const STUDIES: [Study; 5] = [
+    Study {
+        key: "stationary-cfd",
+        system: "scenarios/braking-stationary.toml",
+        sets: &["flow.resolution=0.07"],
+        kind: Kind::Braking,
+    },
+    Study {
+        key: "moving_wing-cfd",
+        system: "scenarios/braking-moving-wing.toml",
+        sets: &["flow.resolution=0.07"],
+        kind: Kind::Braking,
+    },
+    Study {
+        key: "stationary-quasi-steady",
+        system: "scenarios/braking-stationary-quasi-steady.toml",
+        sets: &[],
+        kind: Kind::Braking,
+    },
+    Study {
+        key: "moving_wing-quasi-steady",
+        system: "scenarios/braking-moving-wing-quasi-steady.toml",
+        sets: &[],
+        kind: Kind::Braking,
+    },
+    Study {
+        key: "beam-rig",
+        system: "scenarios/beam-rig.toml",
+        sets: &["flow.resolution=0.005"],
+        kind: Kind::Beam,
+    },
+];
+
+/// The figures of one run: name and value.
+type Figures = Vec<(&'static str, f64)>;
+
+/// One run's figures in `summary.json`.
+#[derive(Serialize)]
+struct RunFigures {
+    algorithm: &'static str,
+    step_s: f64,
+    figures: std::collections::BTreeMap<&'static str, f64>,
+    wall_time_s: f64,
+}
+
+fn figures(kind: Kind, csv: &Path) -> Result<Figures> {
+    Ok(match kind {
+        Kind::Braking => {
+            let f = BrakingFigures::of(&Trajectory::from_csv(csv)?)
+                .with_context(|| csv.display().to_string())?;
+            vec![
+                ("distance_m", f.distance_m),
+                ("max_decel_g", f.max_decel_g),
+                ("max_downforce_n", f.max_downforce_n),
+            ]
+        }
+        Kind::Beam => {
+            let rows = crate::read_columns(csv, &["time", "beam.x"])?;
+            let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+            let x: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+            let o = oscillation(&time, &x, SETTLE).with_context(|| csv.display().to_string())?;
+            vec![
+                ("frequency_hz", o.frequency_hz),
+                ("amplitude_pp_m", o.amplitude_pp_m),
+            ]
+        }
+    })
+}
+
+/// The table of one system: every run's figures and their difference to the reference.
+fn table(study: &Study, runs: &[RunFigures]) -> String {
+    let mut text = String::new();
+    let reference = runs.last().map(|r| &r.figures);
+    let names: Vec<&str> = reference
+        .map(|f| f.keys().copied().collect())
+        .unwrap_or_default();
+    let _ = writeln!(text, "{} ({}):", study.key, study.system);
+    let _ = write!(text, "  {:<13}{:>9}", "algorithm", "step (s)");
+    for name in &names {
+        let _ = write!(text, "{name:>18}{:>9}", "diff");
+    }
+    let _ = writeln!(text, "{:>10}", "wall (s)");
+    for run in runs {
+        let _ = write!(text, "  {:<13}{:>9}", run.algorithm, run.step_s);
+        for name in &names {
+            let value = run.figures[name];
+            let base = reference.map(|f| f[name]).unwrap_or(value);
+            let diff = if base.abs() > 0.0 {
+                format!("{:+.2}%", 100.0 * (value - base) / base.abs())
+            } else {
+                "-".into()
+            };
+            let _ = write!(text, "{value:>18.5}{diff:>9}");
+        }
+        let _ = writeln!(text, "{:>10.1}", run.wall_time_s);
+    }
+    text
+}
+
+/// Runs the study; see the module docs.
+pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
+    if let Some(arg) = args.first() {
+        anyhow::bail!("cargo xtask coupling-study takes no options, got {arg}");
+    }
+    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
+    crate::run(
+        root,
+        &crate::cargo(),
+        &["build", "--quiet", "--release", "-p", "master"],
+        &[],
+    )?;
+    let cosim = root.join("target/release/cosim");
+    let out = root.join("out/coupling-study");
+    let mut summary = std::collections::BTreeMap::new();
+    let mut tables = String::new();
+    for study in &STUDIES {
+        let mut runs = Vec::new();
+        for algorithm in ALGORITHMS {
+            for step in STEPS {
+                let dir = out.join(study.key).join(format!("{algorithm}-{step}"));
+                let dir_text = dir.to_string_lossy();
+                let step_text = step.to_string();
+                let mut command = vec![
+                    "run",
+                    study.system,
+                    "--out",
+                    &dir_text,
+                    "--quiet",
+                    "--algorithm",
+                    algorithm,
+                    "--step",
+                    &step_text,
+                ];
+                for set in study.sets {
+                    command.extend(["--set", set]);
+                }
+                println!("{} with {algorithm} at {step} s", study.key);
+                let started = std::time::Instant::now();
+                crate::run(root, &cosim.to_string_lossy(), &command, &[])?;
+                runs.push(RunFigures {
+                    algorithm,
+                    step_s: step,
+                    figures: figures(study.kind, &dir.join("results.csv"))?
+                        .into_iter()
+                        .collect(),
+                    wall_time_s: started.elapsed().as_secs_f64(),
+                });
+            }
+        }
+        let text = table(study, &runs);
+        println!("\n{text}");
+        tables += &text;
+        tables += "\n";
+        summary.insert(study.key, runs);
+    }
+    let json = out.join("summary.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n")
+        .with_context(|| format!("cannot write {}", json.display()))?;
+    println!(
+        "Differences are to the finest Gauss-Seidel run (step {} s).\n",
+        STEPS[3]
+    );
+    print!("{tables}");
+    println!("wrote {}", json.display());
+    Ok(())
+}
