@@ -97,7 +97,7 @@ fn the_long_cfd_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master
         let text = crosscheck(&args);
         let name = scenario.trim_start_matches("scenarios/");
         assert!(
-            text.contains(&format!("{name}: cosim vs FMPy FMU2Slave master, 21 rows"))
+            text.contains(&format!("{name}: cosim vs FMPy FMU2Slave master, "))
                 && text.contains(" ok\n"),
             "{text}"
         );

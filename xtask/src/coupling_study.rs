@@ -1,10 +1,12 @@
-//! `cargo xtask coupling-study`: how much the coupling scheme and step change the study's
-//! answers. Scenario A and B (CFD on a coarse 70 mm grid, and their quasi-steady variants) and
-//! the beam rig (CFD on a 5 mm grid) run with Jacobi and Gauss-Seidel at communication steps
-//! of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
+//! `cargo xtask coupling-study [SYSTEM...]`: how much the coupling scheme and step change the
+//! study's answers. Scenario A and B (CFD on a coarse 50 mm grid, and their quasi-steady
+//! variants) and the beam rig (CFD on its default 2.5 mm grid) run with Jacobi and
+//! Gauss-Seidel at communication steps of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
 //! and max downforce (the beam: frequency and peak-to-peak amplitude) with the difference to
 //! the finest Gauss-Seidel run; writes every run under `out/coupling-study/` and the tables
-//! as `out/coupling-study/summary.json`.
+//! as `out/coupling-study/summary.json` (and per system in its directory). Naming systems
+//! (`stationary-cfd`, `moving_wing-cfd`, `stationary-quasi-steady`,
+//! `moving_wing-quasi-steady`, `beam-rig`) runs only those.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -43,13 +45,13 @@ const STUDIES: [Study; 5] = [
     Study {
         key: "stationary-cfd",
         system: "scenarios/braking-stationary.toml",
-        sets: &["flow.resolution=0.07"],
+        sets: &["flow.resolution=0.05"],
         kind: Kind::Braking,
     },
     Study {
         key: "moving_wing-cfd",
         system: "scenarios/braking-moving-wing.toml",
-        sets: &["flow.resolution=0.07"],
+        sets: &["flow.resolution=0.05"],
         kind: Kind::Braking,
     },
     Study {
@@ -67,7 +69,7 @@ const STUDIES: [Study; 5] = [
     Study {
         key: "beam-rig",
         system: "scenarios/beam-rig.toml",
-        sets: &["flow.resolution=0.005"],
+        sets: &[],
         kind: Kind::Beam,
     },
 ];
@@ -80,7 +82,11 @@ type Figures = Vec<(&'static str, f64)>;
 struct RunFigures {
     algorithm: &'static str,
     step_s: f64,
+    /// Empty when the run failed.
     figures: std::collections::BTreeMap<&'static str, f64>,
+    /// Why the run gave no figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
     wall_time_s: f64,
 }
 
@@ -123,15 +129,26 @@ fn table(study: &Study, runs: &[RunFigures]) -> String {
     let _ = writeln!(text, "{:>10}", "wall (s)");
     for run in runs {
         let _ = write!(text, "  {:<13}{:>9}", run.algorithm, run.step_s);
+        if let Some(error) = &run.error {
+            let _ = writeln!(text, "  failed: {error}");
+            continue;
+        }
         for name in &names {
             let value = run.figures[name];
-            let base = reference.map(|f| f[name]).unwrap_or(value);
+            let base = reference
+                .and_then(|f| f.get(name).copied())
+                .unwrap_or(value);
             let diff = if base.abs() > 0.0 {
                 format!("{:+.2}%", 100.0 * (value - base) / base.abs())
             } else {
                 "-".into()
             };
-            let _ = write!(text, "{value:>18.5}{diff:>9}");
+            let shown = if value != 0.0 && value.abs() < 0.01 {
+                format!("{value:.4e}")
+            } else {
+                format!("{value:.5}")
+            };
+            let _ = write!(text, "{shown:>18}{diff:>9}");
         }
         let _ = writeln!(text, "{:>10.1}", run.wall_time_s);
     }
@@ -140,9 +157,14 @@ fn table(study: &Study, runs: &[RunFigures]) -> String {
 
 /// Runs the study; see the module docs.
 pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
-    if let Some(arg) = args.first() {
-        anyhow::bail!("cargo xtask coupling-study takes no options, got {arg}");
+    let keys: Vec<&str> = STUDIES.iter().map(|s| s.key).collect();
+    if let Some(unknown) = args.iter().find(|a| !keys.contains(&a.as_str())) {
+        anyhow::bail!(
+            "cargo xtask coupling-study [SYSTEM...]: unknown system {unknown} (known: {})",
+            keys.join(", ")
+        );
     }
+    let chosen = |study: &Study| args.is_empty() || args.iter().any(|a| a == study.key);
     crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
     crate::run(
         root,
@@ -154,7 +176,7 @@ pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
     let out = root.join("out/coupling-study");
     let mut summary = std::collections::BTreeMap::new();
     let mut tables = String::new();
-    for study in &STUDIES {
+    for study in STUDIES.iter().filter(|s| chosen(s)) {
         let mut runs = Vec::new();
         for algorithm in ALGORITHMS {
             for step in STEPS {
@@ -177,13 +199,18 @@ pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
                 }
                 println!("{} with {algorithm} at {step} s", study.key);
                 let started = std::time::Instant::now();
-                crate::run(root, &cosim.to_string_lossy(), &command, &[])?;
+                // A failed run is a row of the table, not the end of the study.
+                let measured = crate::run(root, &cosim.to_string_lossy(), &command, &[])
+                    .and_then(|()| figures(study.kind, &dir.join("results.csv")));
+                let (figures, error) = match measured {
+                    Ok(f) => (f.into_iter().collect(), None),
+                    Err(e) => (Default::default(), Some(format!("{e:#}"))),
+                };
                 runs.push(RunFigures {
                     algorithm,
                     step_s: step,
-                    figures: figures(study.kind, &dir.join("results.csv"))?
-                        .into_iter()
-                        .collect(),
+                    figures,
+                    error,
                     wall_time_s: started.elapsed().as_secs_f64(),
                 });
             }
@@ -192,9 +219,17 @@ pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
         println!("\n{text}");
         tables += &text;
         tables += "\n";
+        let json = out.join(study.key).join("summary.json");
+        std::fs::write(&json, serde_json::to_string_pretty(&runs)? + "\n")
+            .with_context(|| format!("cannot write {}", json.display()))?;
         summary.insert(study.key, runs);
     }
-    let json = out.join("summary.json");
+    // The file with every table only comes from a run of them all.
+    let json = out.join(if args.is_empty() {
+        "summary.json"
+    } else {
+        "summary-partial.json"
+    });
     std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n")
         .with_context(|| format!("cannot write {}", json.display()))?;
     println!(
