@@ -139,10 +139,9 @@ pub fn beam(root: &Path, args: &[String]) -> Result<()> {
         &[],
     )?;
     let csv = out.join("results.csv");
-    let rows = crate::read_columns(&csv, &["time", "beam.x", "flow.Fx", "flow.Fz"])?;
-    let column = |i: usize| -> Vec<f64> { rows.iter().map(|r| r[i]).collect() };
-    let (time, x, fx, fz) = (column(0), column(1), column(2), column(3));
-    let found = oscillation(&time, &x, SETTLE).with_context(|| format!("{}", csv.display()))?;
+    let columns = crate::results::read_columns(&csv, &["time", "beam.x", "flow.Fx", "flow.Fz"])?;
+    let (time, x, fx, fz) = (&columns[0], &columns[1], &columns[2], &columns[3]);
+    let found = oscillation(time, x, SETTLE).with_context(|| format!("{}", csv.display()))?;
     let window: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= SETTLE).collect();
     let count = window.len().max(1) as f64;
     let summary = Summary {
@@ -168,14 +167,14 @@ pub fn beam(root: &Path, args: &[String]) -> Result<()> {
             Panel {
                 title: "Beam displacement across the stream".into(),
                 y_label: "displacement (mm)".into(),
-                lines: vec![line("beam.x", RGBColor(31, 119, 180), &x, 1000.0)],
+                lines: vec![line("beam.x", RGBColor(31, 119, 180), x, 1000.0)],
             },
             Panel {
                 title: "Loads on the beam".into(),
                 y_label: "force (N)".into(),
                 lines: vec![
-                    line("lift, Fz", RGBColor(214, 39, 40), &fz, 1.0),
-                    line("drag, -Fx", RGBColor(44, 160, 44), &fx, -1.0),
+                    line("lift, Fz", RGBColor(214, 39, 40), fz, 1.0),
+                    line("drag, -Fx", RGBColor(44, 160, 44), fx, -1.0),
                 ],
             },
         ],

@@ -102,10 +102,9 @@ fn figures(kind: Kind, csv: &Path) -> Result<Figures> {
             ]
         }
         Kind::Beam => {
-            let rows = crate::read_columns(csv, &["time", "beam.x"])?;
-            let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-            let x: Vec<f64> = rows.iter().map(|r| r[1]).collect();
-            let o = oscillation(&time, &x, SETTLE).with_context(|| csv.display().to_string())?;
+            let columns = crate::results::read_columns(csv, &["time", "beam.x"])?;
+            let o = oscillation(&columns[0], &columns[1], SETTLE)
+                .with_context(|| csv.display().to_string())?;
             vec![
                 ("frequency_hz", o.frequency_hz),
                 ("amplitude_pp_m", o.amplitude_pp_m),

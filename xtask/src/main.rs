@@ -32,6 +32,7 @@ mod chart;
 mod coupling_study;
 mod package;
 mod python;
+mod results;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -237,54 +238,26 @@ fn demo(root: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The named columns of a results CSV, row by row.
-pub fn read_columns(csv: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("cannot read {}", csv.display()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().context("empty results")?.split(',').collect();
-    let columns = names
-        .iter()
-        .map(|name| {
-            header
-                .iter()
-                .position(|h| h == name)
-                .with_context(|| format!("{} has no column {name}", csv.display()))
-        })
-        .collect::<Result<Vec<usize>>>()?;
-    Ok(lines
-        .map(|line| {
-            let cells: Vec<&str> = line.split(',').collect();
-            columns
-                .iter()
-                .map(|&c| {
-                    cells
-                        .get(c)
-                        .and_then(|v| v.parse().ok())
-                        .unwrap_or(f64::NAN)
-                })
-                .collect()
-        })
-        .collect())
-}
-
 /// Distance (m), time to stop (s) and peak deceleration (g) of a braking run.
 fn braking_summary(csv: &Path) -> Result<(f64, f64, f64)> {
-    let rows = read_columns(csv, &["time", "car.distance", "car.ax"])?;
-    let last = rows.last().context("no results")?;
-    let peak = rows.iter().map(|r| -r[2]).fold(0.0, f64::max);
-    Ok((last[1], last[0], peak / 9.80665))
+    let columns = results::read_columns(csv, &["time", "car.distance", "car.ax"])?;
+    let (time, distance, accel) = (&columns[0], &columns[1], &columns[2]);
+    let (Some(&end), Some(&travelled)) = (time.last(), distance.last()) else {
+        bail!("{} has no rows", csv.display());
+    };
+    let peak = accel.iter().map(|a| -a).fold(0.0, f64::max);
+    Ok((travelled, end, peak / 9.80665))
 }
 
 /// Mean drag (N) over the second half of a beam-rig run, and the largest lift (N) and
 /// displacement (m) of the beam.
 fn beam_summary(csv: &Path) -> Result<(f64, f64, f64)> {
-    let rows = read_columns(csv, &["flow.Fx", "flow.Fz", "beam.x"])?;
-    let second_half = &rows[rows.len() / 2..];
-    let drag = -second_half.iter().map(|r| r[0]).sum::<f64>() / second_half.len().max(1) as f64;
-    let lift = rows.iter().map(|r| r[1].abs()).fold(0.0, f64::max);
-    let displacement = rows.iter().map(|r| r[2].abs()).fold(0.0, f64::max);
-    Ok((drag, lift, displacement))
+    let columns = results::read_columns(csv, &["flow.Fx", "flow.Fz", "beam.x"])?;
+    let (fx, fz, x) = (&columns[0], &columns[1], &columns[2]);
+    let second_half = &fx[fx.len() / 2..];
+    let drag = -second_half.iter().sum::<f64>() / second_half.len().max(1) as f64;
+    let largest = |v: &[f64]| v.iter().map(|a| a.abs()).fold(0.0, f64::max);
+    Ok((drag, largest(fz), largest(x)))
 }
 
 /// The pythonfmu models of the cross-checks, built into `target/fmu-foreign/`.

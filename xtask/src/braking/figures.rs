@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail, ensure};
+use anyhow::{Result, bail, ensure};
 use serde::Serialize;
 
 /// Standard gravity (m/s^2), for decelerations in g.
@@ -91,30 +91,7 @@ impl Trajectory {
     /// instance `car` and a flow instance `flow`; the error names the file and the missing
     /// column or bad cell.
     pub fn from_csv(path: &Path) -> Result<Self> {
-        let mut reader = csv::Reader::from_path(path)
-            .with_context(|| format!("cannot read results {}", path.display()))?;
-        let header = reader.headers()?.clone();
-        let index: Vec<usize> = COLUMNS
-            .iter()
-            .map(|name| {
-                header
-                    .iter()
-                    .position(|h| h == *name)
-                    .with_context(|| format!("{} has no column {name}", path.display()))
-            })
-            .collect::<Result<_>>()?;
-        let mut columns = vec![Vec::new(); COLUMNS.len()];
-        for (row, record) in reader.records().enumerate() {
-            let record = record.with_context(|| format!("{}: row {}", path.display(), row + 2))?;
-            for ((column, &i), name) in columns.iter_mut().zip(&index).zip(&COLUMNS) {
-                let cell = record.get(i).unwrap_or("");
-                let value: f64 = cell.parse().with_context(|| {
-                    format!("{}: row {}, {name}: \"{cell}\"", path.display(), row + 2)
-                })?;
-                column.push(value);
-            }
-        }
-        let mut columns = columns.into_iter();
+        let mut columns = crate::results::read_columns(path, &COLUMNS)?.into_iter();
         let mut next = || columns.next().unwrap_or_default();
         let (time, distance, speed, accel, pitch, pitch_rate, load_ratio) =
             (next(), next(), next(), next(), next(), next(), next());
