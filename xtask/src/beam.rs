@@ -115,13 +115,7 @@ pub fn beam(root: &Path, args: &[String]) -> Result<()> {
             ),
         }
     }
-    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
-    crate::run(
-        root,
-        &crate::cargo(),
-        &["build", "--quiet", "--release", "-p", "master"],
-        &[],
-    )?;
+    let cosim = crate::build_fmus_and_cosim(root)?;
     let out = root.join("out/beam");
     let out_text = out.to_string_lossy();
     let mut command = vec!["run", SYSTEM, "--out", &out_text];
@@ -132,12 +126,7 @@ pub fn beam(root: &Path, args: &[String]) -> Result<()> {
         command.extend(["--set", set]);
     }
     println!("\ncosim: the beam rig ({SYSTEM})");
-    crate::run(
-        root,
-        &root.join("target/release/cosim").to_string_lossy(),
-        &command,
-        &[],
-    )?;
+    crate::run(root, &cosim.to_string_lossy(), &command, &[])?;
     let csv = out.join("results.csv");
     let columns = crate::results::read_columns(&csv, &["time", "beam.x", "flow.Fx", "flow.Fz"])?;
     let (time, x, fx, fz) = (&columns[0], &columns[1], &columns[2], &columns[3]);

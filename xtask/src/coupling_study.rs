@@ -164,14 +164,7 @@ pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
         );
     }
     let chosen = |study: &Study| args.is_empty() || args.iter().any(|a| a == study.key);
-    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
-    crate::run(
-        root,
-        &crate::cargo(),
-        &["build", "--quiet", "--release", "-p", "master"],
-        &[],
-    )?;
-    let cosim = root.join("target/release/cosim");
+    let cosim = crate::build_fmus_and_cosim(root)?;
     let out = root.join("out/coupling-study");
     let mut summary = std::collections::BTreeMap::new();
     let mut tables = String::new();

@@ -146,6 +146,19 @@ pub fn run(dir: &Path, program: &str, args: &[&str], envs: &[(&str, &str)]) -> R
     Ok(())
 }
 
+/// Builds and packages the product FMUs and the `cosim` master (release) for a study; returns
+/// the `cosim` binary.
+pub fn build_fmus_and_cosim(root: &Path) -> Result<PathBuf> {
+    package::build_and_package(root, PRODUCT_FMUS, "fmu")?;
+    run(
+        root,
+        &cargo(),
+        &["build", "--quiet", "--release", "-p", "master"],
+        &[],
+    )?;
+    Ok(root.join("target/release/cosim"))
+}
+
 pub fn cargo() -> String {
     std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }

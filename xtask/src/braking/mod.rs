@@ -10,7 +10,7 @@ pub mod figures;
 pub mod plots;
 pub mod report;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -97,13 +97,7 @@ fn parse(args: &[String]) -> Result<Options> {
 /// Runs the study; see the module docs.
 pub fn braking(root: &Path, args: &[String]) -> Result<()> {
     let options = parse(args)?;
-    crate::package::build_and_package(root, crate::PRODUCT_FMUS, "fmu")?;
-    crate::run(
-        root,
-        &crate::cargo(),
-        &["build", "--quiet", "--release", "-p", "master"],
-        &[],
-    )?;
+    let cosim = crate::build_fmus_and_cosim(root)?;
     let out = root.join(if options.quasi_steady {
         "out/braking-quasi-steady"
     } else {
@@ -119,7 +113,7 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
         };
         println!("\ncosim: {} ({system})", scenario.label);
         let started = Instant::now();
-        run_scenario(root, system, &dir, &options)?;
+        run_scenario(root, &cosim, system, &dir, &options)?;
         if !options.quasi_steady {
             prune_snapshots(&dir.join("flow"))?;
         }
@@ -167,7 +161,13 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
 }
 
 /// Runs one system file with `cosim` into `dir`, with the CFD flow's snapshots in `dir/flow`.
-fn run_scenario(root: &Path, system: &str, dir: &Path, options: &Options) -> Result<()> {
+fn run_scenario(
+    root: &Path,
+    cosim: &Path,
+    system: &str,
+    dir: &Path,
+    options: &Options,
+) -> Result<()> {
     let flow_dir = dir.join("flow");
     if flow_dir.exists() {
         std::fs::remove_dir_all(&flow_dir)
@@ -181,7 +181,6 @@ fn run_scenario(root: &Path, system: &str, dir: &Path, options: &Options) -> Res
     if let Some(dx) = options.resolution {
         sets.push(format!("flow.resolution={dx}"));
     }
-    let cosim: PathBuf = root.join("target/release/cosim");
     let dir_text = dir.to_string_lossy();
     let mut args = vec!["run", system, "--out", &dir_text];
     for set in &sets {
