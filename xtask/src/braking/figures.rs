@@ -87,6 +87,16 @@ const COLUMNS: [&str; 15] = [
 ];
 
 impl Trajectory {
+    /// The samples in [`SMOOTHING_WINDOW`] at the run's mean row spacing (at least one).
+    pub fn smoothing_samples(&self) -> usize {
+        let rows = self.time.len();
+        if rows < 2 {
+            return 1;
+        }
+        let step = (self.time[rows - 1] - self.time[0]) / (rows - 1) as f64;
+        ((SMOOTHING_WINDOW / step.max(1e-9)).round() as usize).max(1)
+    }
+
     /// Reads the columns of [`Trajectory`] from a `cosim` results CSV with a vehicle
     /// instance `car` and a flow instance `flow`; the error names the file and the missing
     /// column or bad cell.
@@ -170,8 +180,7 @@ impl BrakingFigures {
             Some(first) => first - 1,
         };
         let (t0, x0) = (run.time[decision], run.distance[decision]);
-        let step = (stop_time - run.time[0]) / last as f64;
-        let window = ((SMOOTHING_WINDOW / step).round() as usize).max(1);
+        let window = run.smoothing_samples();
         let smooth = |signal: &[f64]| moving_average(signal, window);
         let decel = smooth(&run.accel.iter().map(|a| -a).collect::<Vec<_>>());
         let (peak_row, peak_decel) = arg_max(&decel[decision..]);

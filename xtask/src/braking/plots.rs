@@ -18,19 +18,9 @@ pub struct Series<'a> {
     pub color: RGBColor,
 }
 
-/// The samples of [`SMOOTHING_WINDOW`] in a run (at least one).
-fn window(run: &Trajectory) -> usize {
-    let rows = run.time.len();
-    if rows < 2 {
-        return 1;
-    }
-    let step = (run.time[rows - 1] - run.time[0]) / (rows - 1) as f64;
-    ((SMOOTHING_WINDOW / step.max(1e-9)).round() as usize).max(1)
-}
-
 /// `signal` smoothed over [`SMOOTHING_WINDOW`] and times `scale`.
 fn smoothed(run: &Trajectory, signal: &[f64], scale: f64) -> Vec<f64> {
-    moving_average(signal, window(run))
+    moving_average(signal, run.smoothing_samples())
         .into_iter()
         .map(|v| scale * v)
         .collect()
