@@ -44,8 +44,6 @@
 //! both by non-equilibrium extrapolation from the neighbouring column (Guo et al. 2002); an
 //! optional sponge ([`crate::sponge`]) in front of the outlet absorbs sound.
 
-use std::collections::BTreeMap;
-
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -55,8 +53,22 @@ use crate::collision::{
     stress_part,
 };
 use crate::kernel::{Params, RowOut, flush_tiny, run_kernel};
+use crate::links::{Link, LinkTable};
 use crate::sponge::Sponge;
 use crate::wall_function::Road;
+
+/// Lattices with fewer cells than this step on one thread: waking the thread pool costs more
+/// than the rows' work (a finest refinement block around the wing takes a few thousand).
+const PARALLEL_CELLS: usize = 8192;
+
+/// Row `y` of the populations, density and velocity buffers, as the step writes them.
+type RowSlices<'a> = (
+    usize,
+    (
+        (&'a mut [f32], &'a mut [f32]),
+        (&'a mut [f32], &'a mut [f32]),
+    ),
+);
 
 /// The direction with the y component of each direction reversed.
 const MIRROR_Y: [usize; 9] = [0, 1, 4, 3, 2, 8, 7, 6, 5];
@@ -93,19 +105,6 @@ impl Cell {
             Cell::Fluid | Cell::Inlet | Cell::Outlet | Cell::Coupled
         )
     }
-}
-
-/// Where a lattice link crosses a body's surface.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Link {
-    /// Fraction of the link from the fluid node to the surface.
-    fraction: f64,
-    /// Surface velocity at the crossing.
-    velocity: (f64, f64),
-    /// The crossing point.
-    point: (f64, f64),
-    /// Which body.
-    body: u16,
 }
 
 /// A periodic D2Q9 lattice (lattice units).
@@ -147,9 +146,8 @@ pub struct Lattice {
     /// The road's wall model on the fluid cells right above a slip floor, if any.
     #[serde(default)]
     pub road: Option<Road>,
-    /// Links into bodies, by (cell, incoming direction); ordered, so the force sum runs in
-    /// the same order in every instance and a restored state continues bit for bit.
-    links: BTreeMap<(usize, usize), Link>,
+    /// Links into bodies, by cell and incoming direction.
+    links: LinkTable,
     /// Scratch list of the cells a moving body left, kept to avoid allocating every move.
     #[serde(skip)]
     uncovered: Vec<(usize, usize)>,
@@ -167,10 +165,6 @@ pub struct Lattice {
     /// Scratch list of one row's crossings of a polygon's edges.
     #[serde(skip)]
     row_crossings: Vec<f64>,
-    /// Whether each cell has a link into a body (a function of `links`, rebuilt with the
-    /// runs after a restore).
-    #[serde(skip)]
-    linked: Vec<bool>,
 }
 
 impl Lattice {
@@ -194,13 +188,12 @@ impl Lattice {
             sponge: None,
             sponge_velocity: None,
             road: None,
-            links: BTreeMap::new(),
+            links: LinkTable::new(cells),
             uncovered: Vec::new(),
             runs: Vec::new(),
             spare_runs: Vec::new(),
             placed_outline: Vec::new(),
             row_crossings: Vec::new(),
-            linked: vec![false; cells],
         }
     }
 
@@ -275,13 +268,12 @@ impl Lattice {
         }
         let cells = &self.cells;
         self.links
-            .retain(|&(cell, _), link| link.body as usize != index && cells[cell] == Cell::Fluid);
+            .remove(index as u16, |cell| cells[cell] == Cell::Fluid);
         if let Shape::Polygon { .. } = self.bodies[index].shape {
             self.link_polygon(index);
         } else {
-            self.link_into_bodies(xs.clone(), ys.clone());
+            self.link_into_bodies(xs, ys);
         }
-        self.mark_linked(xs, ys);
     }
 
     /// Links every fluid node of `xs` x `ys` next to a body cell (of any body: a node this
@@ -336,7 +328,7 @@ impl Lattice {
                         let Some(fraction) = segment_crossing(from, to, a, b) else {
                             continue;
                         };
-                        let nearer = match self.links.get(&(y * nx + x, p)) {
+                        let nearer = match self.links.get(y * nx + x, p) {
                             Some(link) => fraction < link.fraction,
                             None => true,
                         };
@@ -371,26 +363,7 @@ impl Lattice {
             point,
             body: body as u16,
         };
-        self.links.insert((cell, p), link);
-    }
-
-    /// Recomputes which cells of `xs` x `ys` have links (the general path checks their
-    /// links before streaming from a fluid neighbour).
-    fn mark_linked(&mut self, xs: std::ops::Range<usize>, ys: std::ops::Range<usize>) {
-        let nx = self.nx;
-        if self.linked.len() != self.cells.len() {
-            self.rebuild_linked();
-            return;
-        }
-        for y in ys.clone() {
-            self.linked[y * nx + xs.start..y * nx + xs.end].fill(false);
-        }
-        let (first, last) = (ys.start * nx, ys.end * nx);
-        for &(cell, _) in self.links.range((first, 0)..(last, 0)).map(|(key, _)| key) {
-            if xs.contains(&(cell % nx)) {
-                self.linked[cell] = true;
-            }
-        }
+        self.links.insert(cell, p, link);
     }
 
     /// The cell ranges that hold body `index` and the fluid nodes linked to it.
@@ -576,7 +549,6 @@ impl Lattice {
             source: &self.populations,
             cells: &self.cells,
             links: &self.links,
-            linked: &self.linked,
             nx,
             ny: self.ny,
             relaxation: self.relaxation,
@@ -586,50 +558,51 @@ impl Lattice {
         let params = Params::new(self.relaxation, self.force);
         let kernel = run_kernel(&params);
         let runs = &self.runs;
-        self.scratch
-            .par_chunks_mut(9 * nx)
-            .zip(self.rho.par_chunks_mut(nx))
-            .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
-            .enumerate()
-            .for_each(|(y, ((populations, rho), (ux, uy)))| {
-                let mut out = RowOut {
-                    populations,
-                    rho,
-                    ux,
-                    uy,
-                };
-                let mut x = 0;
-                for &(x0, x1) in &runs[y] {
-                    context.general_cells(&mut out, y, x..x0);
-                    kernel(
-                        context.source,
-                        &context.run_sources(y, x0),
-                        &mut out,
-                        x0,
-                        x1 - x0,
-                        &params,
-                    );
-                    x = x1;
-                }
-                context.general_cells(&mut out, y, x..nx);
-            });
+        let update_row = |(y, ((populations, rho), (ux, uy))): RowSlices| {
+            let mut out = RowOut {
+                populations,
+                rho,
+                ux,
+                uy,
+            };
+            let mut x = 0;
+            for &(x0, x1) in &runs[y] {
+                context.general_cells(&mut out, y, x..x0);
+                kernel(
+                    context.source,
+                    &context.run_sources(y, x0),
+                    &mut out,
+                    x0,
+                    x1 - x0,
+                    &params,
+                );
+                x = x1;
+            }
+            context.general_cells(&mut out, y, x..nx);
+        };
+        if self.cells.len() >= PARALLEL_CELLS {
+            self.scratch
+                .par_chunks_mut(9 * nx)
+                .zip(self.rho.par_chunks_mut(nx))
+                .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
+                .enumerate()
+                .for_each(update_row);
+        } else {
+            self.scratch
+                .chunks_mut(9 * nx)
+                .zip(self.rho.chunks_mut(nx))
+                .zip(self.ux.chunks_mut(nx).zip(self.uy.chunks_mut(nx)))
+                .enumerate()
+                .for_each(update_row);
+        }
         self.momentum_exchange();
         std::mem::swap(&mut self.populations, &mut self.scratch);
         self.absorb();
         self.open_boundaries();
     }
 
-    /// Recomputes which cells have links, from the links.
-    fn rebuild_linked(&mut self) {
-        self.linked = vec![false; self.cells.len()];
-        for &(cell, _) in self.links.keys() {
-            self.linked[cell] = true;
-        }
-    }
-
     /// Recomputes the interior runs of every row.
     fn rebuild_all_runs(&mut self) {
-        self.rebuild_linked();
         self.runs.resize_with(self.ny, Vec::new);
         for y in 0..self.ny {
             self.runs[y].clear();
@@ -673,10 +646,10 @@ impl Lattice {
         let row = |y: usize| &self.cells[y * nx..(y + 1) * nx];
         let (below, here, above) = (row((y + ny - 1) % ny), row(y), row((y + 1) % ny));
         let open = |cell: &Cell| cell.is_open();
-        let linked = &self.linked[y * nx..(y + 1) * nx];
+        let links = &self.links;
         let interior = |x: usize| {
             here[x] == Cell::Fluid
-                && !linked[x]
+                && !links.has_links(y * nx + x)
                 && open(&here[x - 1])
                 && open(&here[x + 1])
                 && below[x - 1..=x + 1].iter().all(open)
@@ -727,12 +700,15 @@ impl Lattice {
         // Reuses the loads' buffer: no allocation in the step.
         let mut loads = std::mem::take(&mut self.body_loads);
         loads.fill((0.0, 0.0, 0.0));
-        for (&(cell, p), link) in &self.links {
+        let links = self.links.nodes().iter().flat_map(|node| {
+            let cell = node.cell;
+            (1..9).filter_map(move |p| node.links[p].as_ref().map(|link| (cell, p, link)))
+        });
+        for (cell, p, link) in links {
             let (x, y) = (cell % nx, cell / nx);
             let q = OPPOSITE[p];
             let outgoing = self.populations[(y * 9 + q) * nx + x] as f64 + WEIGHTS[q];
-            let incoming =
-                bounce_from_body(&self.populations, &self.cells, &self.links, nx, ny, x, y, p);
+            let incoming = bounce_from_body(&self.populations, &self.cells, link, nx, ny, x, y, p);
             let (cx, cy) = (VELOCITIES[q].0 as f64, VELOCITIES[q].1 as f64);
             let (wx, wy) = link.velocity;
             let (sum, difference) = (outgoing + incoming, outgoing - incoming);
@@ -866,8 +842,7 @@ impl Lattice {
 struct StepContext<'a> {
     source: &'a [f32],
     cells: &'a [Cell],
-    links: &'a BTreeMap<(usize, usize), Link>,
-    linked: &'a [bool],
+    links: &'a LinkTable,
     nx: usize,
     ny: usize,
     relaxation: Relaxation,
@@ -924,14 +899,14 @@ impl StepContext<'_> {
         let left = if x == 0 { nx - 1 } else { x - 1 };
         let right = if x + 1 == nx { 0 } else { x + 1 };
         let columns = [right, x, left];
-        let linked = self.linked[y * nx + x];
+        let links = self.links.node(y * nx + x);
         std::array::from_fn(|q| {
             let (cx, cy) = VELOCITIES[q];
             let sx = columns[(cx + 1) as usize];
             let sy = rows[(cy + 1) as usize];
-            if linked && self.links.contains_key(&(y * nx + x, q)) {
+            if let Some(link) = links.and_then(|links| links[q].as_ref()) {
                 // Also across a part too thin to hold a cell between two fluid nodes.
-                return bounce_from_body(source, cells, self.links, nx, ny, x, y, q);
+                return bounce_from_body(source, cells, link, nx, ny, x, y, q);
             }
             match cells[sy * nx + sx] {
                 Cell::Fluid | Cell::Inlet | Cell::Outlet | Cell::Coupled => {
@@ -942,7 +917,11 @@ impl StepContext<'_> {
                     let moving = moving_wall_term(q, wx as f64, wy as f64);
                     source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back] + moving
                 }
-                Cell::Body(_) => bounce_from_body(source, cells, self.links, nx, ny, x, y, q),
+                // A body cell without a link: bounced back at half way, at rest.
+                Cell::Body(_) => {
+                    let back = OPPOSITE[q];
+                    source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back]
+                }
                 // Never next to fluid by construction; a resting wall if it were.
                 Cell::Inactive => {
                     let back = OPPOSITE[q];
@@ -977,13 +956,13 @@ fn wrap(i: usize, step: i32, len: usize) -> usize {
     }
 }
 
-/// The population arriving at fluid node `(x, y)` in direction `p` from a body, by linear
-/// interpolated bounce-back with the moving-wall term.
+/// The population arriving at fluid node `(x, y)` in direction `p` from a body across
+/// `link`, by linear interpolated bounce-back with the moving-wall term.
 #[allow(clippy::too_many_arguments)]
 fn bounce_from_body(
     source: &[f32],
     cells: &[Cell],
-    links: &BTreeMap<(usize, usize), Link>,
+    link: &Link,
     nx: usize,
     ny: usize,
     x: usize,
@@ -993,9 +972,6 @@ fn bounce_from_body(
     let q = OPPOSITE[p];
     let post = |x: usize, y: usize, d: usize| source[(y * 9 + d) * nx + x] as f64 + WEIGHTS[d];
     let toward_wall = post(x, y, q);
-    let Some(link) = links.get(&(y * nx + x, p)) else {
-        return toward_wall;
-    };
     let moving = moving_wall_term(p, link.velocity.0, link.velocity.1);
     let fraction = link.fraction;
     if fraction < 0.5 {

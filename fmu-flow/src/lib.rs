@@ -20,6 +20,7 @@ pub mod geometry;
 mod kernel;
 pub mod kinematics;
 pub mod lattice;
+mod links;
 pub mod output;
 pub mod quasi_steady;
 pub mod refinement;

@@ -62,11 +62,14 @@ pub fn friction_velocity(du: f64, y: f64, nu: f64) -> f64 {
     if viscous * y / nu <= SUBLAYER_EDGE {
         return viscous;
     }
-    // Fixed-point iteration on u_tau = kappa du / ln(E y u_tau / nu): a contraction by
-    // 1 / ln(E y+) < 0.22 per step beyond the sublayer, so a dozen steps reach round-off.
+    // Newton's method on g(u) = u ln(E y u / nu) - kappa du, which is convex and increasing
+    // beyond the sublayer: from the viscous guess (left of the root, where g < 0) the first
+    // step lands right of the root and the rest fall monotonically onto it, quadratically,
+    // in four or five steps (the fixed-point form takes a dozen, and each costs a logarithm).
     let mut u_tau = viscous;
     for _ in 0..30 {
-        let next = KAPPA * du / (E * y * u_tau / nu).ln();
+        let log = (E * y * u_tau / nu).ln();
+        let next = u_tau - (u_tau * log - KAPPA * du) / (log + 1.0);
         if (next - u_tau).abs() <= 1e-12 * u_tau {
             return next;
         }
