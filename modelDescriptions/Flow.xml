@@ -44,7 +44,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.005"/>
   <ModelVariables>
-    <ScalarVariable name="resolution" valueReference="0" description="Grid spacing of the base lattice, refined boxes aside (0: the configuration's default, 2.5 mm for the beam, 35 mm for the car)" causality="parameter" variability="fixed">
+    <ScalarVariable name="resolution" valueReference="0" description="Grid spacing of the base lattice, refined boxes aside (0: the configuration's default, 2.5 mm for the beam, 75 mm for the car)" causality="parameter" variability="fixed">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="1" description="Air density" causality="parameter" variability="fixed">

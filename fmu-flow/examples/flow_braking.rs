@@ -8,12 +8,14 @@
 //! `out/flow-braking/loads.csv`.
 //!
 //! Usage: flow_braking [resolution m] [duration s] [refinement levels] (defaults: the car's
-//! default grid, 6 s, uniform).
+//! default grid and refinement, 6 s).
 
 use std::io::Write;
 use std::time::Instant;
 
-use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use fmu_flow::geometry::car::{
+    CarDesign, DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION, source_resources,
+};
 use fmu_flow::kinematics::Kinematics;
 use fmu_flow::simulation::{FlowSettings, FlowSimulation};
 
@@ -65,7 +67,9 @@ fn main() -> anyhow::Result<()> {
         .collect::<Result<_, _>>()?;
     let resolution = args.first().copied().unwrap_or(DEFAULT_RESOLUTION);
     let duration = args.get(1).copied().unwrap_or(6.0);
-    let levels = args.get(2).copied().unwrap_or(0.0) as u32;
+    let levels = args
+        .get(2)
+        .map_or(DEFAULT_REFINEMENT_LEVELS, |&levels| levels as u32);
     let car = CarDesign::load(&source_resources())?;
     let settings = FlowSettings {
         refinement_levels: levels,

@@ -3,13 +3,20 @@
 //! area at the design state, which sets the default effective width (`car.json`).
 //!
 //! Each run develops the flow from uniform for `WARM_UP` s and averages the loads over the
-//! next `AVERAGE` s, per metre of span. Usage: flow_grid [grids...], each a base spacing in m
-//! optionally followed by `:levels` of the car's refined boxes (default 0.07, 0.05 and the
-//! car's default grid, 0.035, uniform).
+//! next `AVERAGE` s, per metre of span. The 2D wake sheds large vortices at a few hertz and
+//! wanders slower still, so the mean of a short window is itself uncertain: each run also
+//! prints the standard deviation of its `BLOCK` s means and the standard error of its mean
+//! from them, which is the noise floor for the change between grids.
+//!
+//! Usage: flow_grid [grids...], each a base spacing in m optionally followed by `:levels` of
+//! the car's refined boxes (default 0.1, the car's default 0.075 and 0.06, each with the car's
+//! default 3 levels).
 
 use std::time::Instant;
 
-use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use fmu_flow::geometry::car::{
+    CarDesign, DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION, source_resources,
+};
 use fmu_flow::kinematics::Kinematics;
 use fmu_flow::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
@@ -18,8 +25,10 @@ const SPEED: f64 = 40.31;
 const DENSITY: f64 = 1.225;
 /// Flow time from the uniform start before averaging (s): 15 car lengths of air.
 const WARM_UP: f64 = 1.5;
-/// Flow time averaged (s): 10 car lengths of air.
-const AVERAGE: f64 = 1.0;
+/// Flow time averaged (s): 30 car lengths of air.
+const AVERAGE: f64 = 3.0;
+/// The blocks whose means give the spread (s).
+const BLOCK: f64 = 0.5;
 const STEP: f64 = 0.005;
 
 struct Run {
@@ -30,6 +39,18 @@ struct Run {
     cells: usize,
     seconds: f64,
     loads: PartLoads,
+    /// Standard deviation of the `BLOCK` s means of drag and downforce (body, wing; N/m).
+    spread: [f64; 4],
+}
+
+/// Drag and downforce of body and wing (N/m): the figures the table prints.
+fn figures(loads: &PartLoads) -> [f64; 4] {
+    [
+        -loads.body.fx,
+        -loads.body.fz,
+        -loads.wing.fx,
+        -loads.wing.fz,
+    ]
 }
 
 fn run(car: &CarDesign, (resolution, levels): (f64, u32), wing_deg: f64) -> anyhow::Result<Run> {
@@ -46,7 +67,10 @@ fn run(car: &CarDesign, (resolution, levels): (f64, u32), wing_deg: f64) -> anyh
     let mut flow = FlowSimulation::new(settings, k, 0.0)?;
     flow.warm_up(&k, WARM_UP)?;
     let steps = (AVERAGE / STEP).round() as usize;
+    let per_block = (BLOCK / STEP).round() as usize;
     let mut sum = PartLoads::default();
+    let mut block_means: Vec<[f64; 4]> = Vec::new();
+    let mut block = [0.0; 4];
     for n in 0..steps {
         flow.advance(&k, n as f64 * STEP, STEP)?;
         let loads = flow.loads();
@@ -55,7 +79,22 @@ fn run(car: &CarDesign, (resolution, levels): (f64, u32), wing_deg: f64) -> anyh
             total.fz += part.fz / steps as f64;
             total.my += part.my / steps as f64;
         }
+        for (total, value) in block.iter_mut().zip(figures(&loads)) {
+            *total += value / per_block as f64;
+        }
+        if (n + 1) % per_block == 0 {
+            block_means.push(std::mem::take(&mut block));
+        }
     }
+    let spread = std::array::from_fn(|i| {
+        let n = block_means.len() as f64;
+        let mean = block_means.iter().map(|b| b[i]).sum::<f64>() / n;
+        let square = block_means
+            .iter()
+            .map(|b| (b[i] - mean).powi(2))
+            .sum::<f64>();
+        (square / (n - 1.0).max(1.0)).sqrt()
+    });
     let deepest = flow
         .grid()
         .blocks()
@@ -71,6 +110,7 @@ fn run(car: &CarDesign, (resolution, levels): (f64, u32), wing_deg: f64) -> anyh
         cells: flow.grid().cell_count(),
         seconds: began.elapsed().as_secs_f64(),
         loads: sum,
+        spread,
     })
 }
 
@@ -84,12 +124,17 @@ fn main() -> anyhow::Result<()> {
         .map(|a| parse_grid(&a))
         .collect::<anyhow::Result<_>>()?;
     if resolutions.is_empty() {
-        resolutions = vec![(0.07, 0), (0.05, 0), (DEFAULT_RESOLUTION, 0)];
+        let levels = DEFAULT_REFINEMENT_LEVELS;
+        resolutions = vec![(0.1, levels), (DEFAULT_RESOLUTION, levels), (0.06, levels)];
     }
     let car = CarDesign::load(&source_resources())?;
     let q = 0.5 * DENSITY * SPEED * SPEED;
     println!(
         "car at {SPEED} m/s, per metre of span: drag = -Fx, downforce = -Fz (N/m); {WARM_UP} s developing, {AVERAGE} s averaged"
+    );
+    let blocks = (AVERAGE / BLOCK).round();
+    println!(
+        "under each run: the standard deviation of its {BLOCK} s means, and the standard error of its mean (that over sqrt({blocks}))"
     );
     println!(
         "{:>7} {:>6} {:>7} {:>5} {:>9} {:>8} {:>10} {:>14} {:>10} {:>14} {:>10}",
@@ -125,6 +170,23 @@ fn main() -> anyhow::Result<()> {
                 -w.fz,
                 drag_area
             );
+            let sd = r.spread;
+            println!(
+                "{:>57} {:>10.1} {:>14.1} {:>10.1} {:>14.1}",
+                format!("sd of the {BLOCK} s means:"),
+                sd[0],
+                sd[1],
+                sd[2],
+                sd[3]
+            );
+            println!(
+                "{:>57} {:>10.1} {:>14.1} {:>10.1} {:>14.1}",
+                "standard error of the mean:",
+                sd[0] / blocks.sqrt(),
+                sd[1] / blocks.sqrt(),
+                sd[2] / blocks.sqrt(),
+                sd[3] / blocks.sqrt()
+            );
             if let Some(p) = &previous {
                 let (pb, pw) = (p.loads.body, p.loads.wing);
                 // Of the figures as printed: drag and downforce.
@@ -137,7 +199,7 @@ fn main() -> anyhow::Result<()> {
                     change(-w.fz, -pw.fz)
                 );
             }
-            if wing_deg == 0.0 && dx == (DEFAULT_RESOLUTION, 0) {
+            if wing_deg == 0.0 && dx == (DEFAULT_RESOLUTION, DEFAULT_REFINEMENT_LEVELS) {
                 println!(
                     "  design state on the default grid: D'/q = {drag_area:.4} m; the reference car's drag area {:.4} m^2 over it gives an effective width of {:.3} m",
                     car.drag_area,

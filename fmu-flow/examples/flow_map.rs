@@ -56,6 +56,7 @@ fn main() -> Result<()> {
     let mut map = CoefficientMap {
         configuration: "car".into(),
         resolution,
+        refinement_levels: car.geometry(car.design_cg).default_refinement_levels,
         speed: SPEED,
         develop_time: develop,
         average_time: average,
@@ -66,7 +67,8 @@ fn main() -> Result<()> {
         wing: PartCoefficients::default(),
     };
     println!(
-        "car at {SPEED} m/s on a {resolution} m grid, {} points: {develop} s developing, {average} s averaged each",
+        "car at {SPEED} m/s on a {resolution} m grid refined {} times, {} points: {develop} s developing, {average} s averaged each",
+        map.refinement_levels,
         map.len()
     );
     println!(

@@ -301,11 +301,12 @@ impl Flow {
             )));
         }
         log.event(&format!(
-            "quasi-steady {} configuration: {} map points (wing angle x pitch x heave), measured by CFD at {} m/s on a {} m grid",
+            "quasi-steady {} configuration: {} map points (wing angle x pitch x heave), measured by CFD at {} m/s on a {} m grid refined {} times",
             self.params.configuration,
             map.len(),
             map.speed,
-            map.resolution
+            map.resolution,
+            map.refinement_levels
         ));
         if !self.params.output_dir.is_empty() {
             log.warning("model = quasi-steady solves no flow: output_dir gets no pictures");
@@ -369,7 +370,7 @@ impl Slave for Flow {
 
     const VARIABLES: &'static [V] = &[
         V::real_parameter("resolution", 0, |s| s.params.resolution, |s, v| s.params.resolution = v)
-            .describe("Grid spacing of the base lattice, refined boxes aside (0: the configuration's default, 2.5 mm for the beam, 35 mm for the car)")
+            .describe("Grid spacing of the base lattice, refined boxes aside (0: the configuration's default, 2.5 mm for the beam, 75 mm for the car)")
             .unit("m")
             .min(0.0)
             .start(0.0),

@@ -53,8 +53,11 @@ pub struct PartCoefficients {
 pub struct CoefficientMap {
     /// The configuration the map is of.
     pub configuration: String,
-    /// Grid spacing of the CFD runs (m).
+    /// Base grid spacing of the CFD runs (m).
     pub resolution: f64,
+    /// Levels of the configuration's refined boxes the CFD runs used (0: a uniform grid).
+    #[serde(default)]
+    pub refinement_levels: u32,
     /// Speed of the CFD runs (m/s).
     pub speed: f64,
     /// Flow time each run developed from uniform flow before averaging (s).
@@ -286,6 +289,7 @@ mod tests {
         CoefficientMap {
             configuration: "car".into(),
             resolution: 0.035,
+            refinement_levels: 0,
             speed: 40.0,
             develop_time: 1.0,
             average_time: 1.0,

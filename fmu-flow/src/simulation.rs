@@ -59,9 +59,11 @@ pub struct FlowSettings {
 impl FlowSettings {
     /// Air at sea level (1.225 kg/m^3, 1.5e-5 m^2/s) around `geometry` on a grid of
     /// `resolution` m, with the Flow FMU's numerical defaults (Mach limit 0.1 on
-    /// `fastest_speed` m/s, Smagorinsky 0.1, steady inflow) and loads over `span` m.
+    /// `fastest_speed` m/s, Smagorinsky 0.1, steady inflow, the geometry's default refinement)
+    /// and loads over `span` m.
     pub fn in_air(geometry: Geometry, resolution: f64, span: f64, fastest_speed: f64) -> Self {
         Self {
+            refinement_levels: geometry.default_refinement_levels,
             geometry,
             resolution,
             density: 1.225,
@@ -71,7 +73,6 @@ impl FlowSettings {
             fastest_speed,
             smagorinsky: 0.1,
             turbulence: (0.0, 0.1),
-            refinement_levels: 0,
         }
     }
 }
@@ -282,16 +283,18 @@ struct LatticePose {
     angular_velocity: f64,
 }
 
-/// Cells a part keeps from a refinement interface (its block's cells): two of the parent's.
-const INTERFACE_MARGIN: f64 = 5.0;
+/// Cells a part keeps from a refinement interface (its block's cells, from the ghost ring):
+/// two of the parent's, so the two fine layers under the parent's coupled ring, whose
+/// populations coalesce into it, stay fluid.
+const INTERFACE_MARGIN: f64 = 4.0;
 
 /// Cells a part keeps from the lattice's outer rows and columns.
 const EDGE_MARGIN: f64 = 2.0;
 
 /// How far (cells of the parent) a part keeps outside a block refined in its own block,
-/// measured from the region's edge: the ring of parent cells that feeds the block's ghost
-/// cells, plus half a cell.
-const RING_CLEARANCE: f64 = 2.0;
+/// measured from the centres of the region's edge cells: one whole cell beyond the region,
+/// the ring of parent cells that feeds the block's ghost cells, stays clear of the part.
+const RING_CLEARANCE: f64 = 1.5;
 
 /// The flow of one configuration, its grid and the loads of the last step.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -434,12 +437,12 @@ impl FlowSimulation {
                 self.grid.to_block(parent, low),
                 self.grid.to_block(parent, high),
             );
-            // Whole parent cells covering the box; down to the first row above the floor.
+            // The parent cells nearest the box's edges; down to the first row above the floor.
             let region = Region {
-                x0: (l.0 + 0.5).floor().max(1.0) as usize,
-                x1: (h.0 + 0.5).ceil() as usize,
-                y0: (l.1 + 0.5).floor().max(1.0) as usize,
-                y1: (h.1 + 0.5).ceil() as usize,
+                x0: (l.0 + 0.5).round().max(1.0) as usize,
+                x1: (h.0 + 0.5).round() as usize,
+                y0: (l.1 + 0.5).round().max(1.0) as usize,
+                y1: (h.1 + 0.5).round() as usize,
             };
             self.grid
                 .refine(parent, region)
@@ -500,8 +503,17 @@ impl FlowSimulation {
     /// Inlet (left), outlet with its sponge (right), floor and ceiling of the root lattice.
     fn build_boundaries(&mut self) {
         let turbulent = self.turbulence.is_some();
+        let sponge_width = match self.settings.geometry.domain.outlet_sponge {
+            length if length > 0.0 => (length / self.scaling.dx).round() as usize,
+            _ => 0,
+        };
         let lattice = self.grid.lattice_mut(0);
         let (nx, ny) = (lattice.nx(), lattice.ny());
+        let width = if sponge_width > 0 {
+            sponge_width
+        } else {
+            nx / 8
+        };
         for x in 0..nx {
             // The road is a slip floor with a wall model ([`crate::wall_function`]).
             lattice.set_slip_wall(x, 0);
@@ -512,7 +524,7 @@ impl FlowSimulation {
             lattice.set_boundary(nx - 1, y, Cell::Outlet);
         }
         lattice.sponge = Some(Sponge {
-            width: (nx / 8).max(8),
+            width: width.clamp(8, nx / 2),
             strength: 0.2,
             // Behind a turbulent inlet the layer would damp the turbulence it lets in.
             inlet_width: if turbulent { 0 } else { (nx / 16).max(4) },

@@ -19,6 +19,7 @@ fn settings() -> FlowSettings {
                 below: 0.25,
                 above: 0.25,
                 floor: Floor::FreeSlip,
+                outlet_sponge: 0.0,
             },
             ..beam::geometry()
         },

@@ -75,15 +75,16 @@ fn an_empty_domain_in_the_decelerating_frame_stays_uniform() {
     assert!(worst_rho < 1e-4, "{worst_rho}");
 }
 
-/// The loads per metre on the coarse car at `SPEED` with the wing at `wing_deg`, after
-/// 0.3 s of flow (three car lengths of air).
+/// The loads per metre on the coarse car (a 0.1 m base grid with the car's default refined
+/// boxes) at `SPEED` with the wing at `wing_deg`, after 0.3 s of flow (three car lengths of
+/// air).
 fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
     let k = Kinematics {
         wing_angle: wing_deg.to_radians(),
         ..cruising()
     };
     let mut flow =
-        FlowSimulation::new(settings(car().geometry(car().design_cg), 0.04), k, 0.0).unwrap();
+        FlowSimulation::new(settings(car().geometry(car().design_cg), 0.1), k, 0.0).unwrap();
     flow.warm_up(&k, 0.3).unwrap();
     flow.loads()
 }
@@ -92,7 +93,9 @@ fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
 fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
     for wing_deg in [0.0, 50.0] {
         let loads = cruising_loads(wing_deg);
-        println!("car at 40.31 m/s, 40 mm grid, wing at {wing_deg} degrees, per metre: {loads:?}");
+        println!(
+            "car at 40.31 m/s, 0.1 m base grid refined 3 times, wing at {wing_deg} degrees, per metre: {loads:?}"
+        );
         assert!(loads.total().fx < 0.0 && loads.body.fx < 0.0, "{loads:?}");
         assert!(loads.wing.is_finite(), "{loads:?}");
     }

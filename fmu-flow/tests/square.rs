@@ -14,6 +14,7 @@ fn a_square_cylinder_sheds_at_the_right_rate_with_the_right_drag() {
         below: 6.0 * EDGE,
         above: 6.0 * EDGE,
         floor: Floor::FreeSlip,
+        outlet_sponge: 0.0,
     };
     let result = square_cylinder(10, 0, 0.1, Some(domain), 50.0, 40.0).unwrap();
     println!("square cylinder, Re 100, 10 cells per edge, 8 % blockage: {result:?}");

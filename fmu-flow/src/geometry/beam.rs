@@ -29,6 +29,7 @@ pub fn geometry() -> Geometry {
             below: 8.0 * EDGE,
             above: 8.0 * EDGE,
             floor: Floor::FreeSlip,
+            outlet_sponge: 0.0,
         },
         reference_length: EDGE,
         span: LENGTH,

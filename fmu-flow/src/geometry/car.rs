@@ -19,20 +19,30 @@ use serde::Deserialize;
 
 use super::{Domain, Floor, Geometry, Part, PartKind, RefinedBox};
 
-/// The default grid spacing (m): the finest at which a 6 s braking run takes about three
-/// minutes on two cores. `cargo xtask flow-braking` measured 66 s of wall time per second of
-/// flow at 25 mm and 45 s at 30 mm (moving body and wing, 1 s warm-up apart); 35 mm is the
-/// step below that fits.
-pub const DEFAULT_RESOLUTION: f64 = 0.035;
+/// The default base grid spacing (m), refined [`DEFAULT_REFINEMENT_LEVELS`] times in
+/// [`REFINED_BOXES`]: the finest at which a braking run takes about three minutes on two
+/// cores. `cargo xtask flow-braking` measured 27.4 s of wall time for the 1 s warm-up and
+/// 28.7 s per second of the stop (moving body and wing), so the study's 5.34 s stop takes
+/// about 180 s; an 80 mm base grid took 16.1 s and 21.2 s.
+pub const DEFAULT_RESOLUTION: f64 = 0.075;
+
+/// The default number of refined levels: the body on 18.75 mm cells, the wing on 9.4 mm.
+pub const DEFAULT_REFINEMENT_LEVELS: u32 = 3;
 
 /// Where the car's grid is refined, in the car-body frame (m, x forward from the front axle,
 /// z up from the road; the body spans x -3.155 to 0.85 and z 0.14 to 1.255, the wing turns
 /// about (-2.8, 1.18)):
 /// 1. the car and 2.8 m of its wake, down to the road;
 /// 2. the car itself, with its boundary layers and the gap under it;
-/// 3. the wing through its whole swing (-10 to 60 degrees), from 5 cm above the boot deck,
-///    which keeps the deck (body, level 2) two level-2 cells clear of the box and the wing
-///    five level-3 cells inside it.
+/// 3. the wing through its swing, from 9 cm above the boot deck (z 0.98) to 1.5 m.
+///
+/// The wing's box is fixed in space while the body pitches under it, so its bottom is a
+/// compromise: the deck rises toward it as the car dives, the wing's leading edge falls toward
+/// it as the wing swings. At 1.07 m on the default grid the body keeps its clearance up to a
+/// pitch of 0.03 rad (0.04 rad with 20 mm of dive) and the wing at 50 degrees fits from a
+/// pitch of 0 (0.01 rad with 20 mm of dive) on; a braking car pitches nose down while the wing
+/// swings, so both hold through the study's stops. A pose outside that fails the step with
+/// the part named.
 pub const REFINED_BOXES: [RefinedBox; 3] = [
     RefinedBox {
         level: 1,
@@ -47,7 +57,7 @@ pub const REFINED_BOXES: [RefinedBox; 3] = [
     RefinedBox {
         level: 3,
         x: (-3.2, -2.5),
-        z: (1.04, 1.45),
+        z: (1.07, 1.5),
     },
 ];
 
@@ -165,6 +175,7 @@ impl CarDesign {
                 below: cg.1,
                 above: 5.0,
                 floor: Floor::Road,
+                outlet_sponge: 5.0,
             },
             reference_length: self.length,
             span: self.effective_width,
@@ -177,7 +188,7 @@ impl CarDesign {
                     z: (refined.z.0 - cg.1, refined.z.1 - cg.1),
                 })
                 .collect(),
-            default_refinement_levels: 0,
+            default_refinement_levels: DEFAULT_REFINEMENT_LEVELS,
         }
     }
 

@@ -63,6 +63,9 @@ pub struct Domain {
     pub above: f64,
     /// The lower boundary.
     pub floor: Floor,
+    /// Length of the absorbing layer before the outlet (m; 0: an eighth of the domain).
+    #[serde(default)]
+    pub outlet_sponge: f64,
 }
 
 impl Domain {
