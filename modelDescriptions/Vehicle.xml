@@ -146,10 +146,10 @@
       <Real start="10"/>
     </ScalarVariable>
     <ScalarVariable name="mf_C" valueReference="27" description="Magic Formula shape factor C" causality="parameter" variability="fixed">
-      <Real start="1.75"/>
+      <Real start="1.65"/>
     </ScalarVariable>
     <ScalarVariable name="mf_D" valueReference="28" description="Magic Formula peak factor D: the tyre's own peak friction on a nominal road" causality="parameter" variability="fixed">
-      <Real start="1.234"/>
+      <Real start="1.225"/>
     </ScalarVariable>
     <ScalarVariable name="mf_E" valueReference="29" description="Magic Formula curvature factor E" causality="parameter" variability="fixed">
       <Real start="0.97"/>
@@ -185,7 +185,7 @@
       <Real unit="m/s" start="40.31"/>
     </ScalarVariable>
     <ScalarVariable name="friction_speed_decay" valueReference="42" description="Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)" causality="parameter" variability="fixed">
-      <Real start="0.1"/>
+      <Real start="0.13"/>
     </ScalarVariable>
     <ScalarVariable name="stop_speed" valueReference="40" description="Speed below which the car counts as stopped and the run ends" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0.01"/>

@@ -61,11 +61,11 @@ DRAG_COEFFICIENT = 0.32
 # default for the car. It matches the 2D profile's drag to the reference car's drag area:
 # EFFECTIVE_WIDTH = DRAG_COEFFICIENT * FRONTAL_AREA / (D' / q), where D' / q (m) is the 2D drag
 # per metre over the dynamic pressure at the design state (40.31 m/s, wing angle 0, design
-# pose, the default grid), as `cargo xtask flow-grid` prints it: 1.1399 m on the default grid
+# pose, the default grid), as `cargo xtask flow-grid` prints it: 1.1380 m on the default grid
 # (75 mm refined three times), measured 2026-12-13 (1.5 s developing, 3 s averaged; the
-# standard error of that mean is 0.046 m from its 0.5 s means, and the 100 mm and 60 mm base
-# grids gave 1.429 m and 1.262 m, so the figure is uncertain by 10-25 %).
-DRAG_AREA_PER_METRE_2D = 1.1399
+# standard error of that mean is 0.047 m from its 0.5 s means, and the 85 mm and 60 mm base
+# grids gave 1.1800 m and 1.0495 m, so the figure is uncertain by about 8 %).
+DRAG_AREA_PER_METRE_2D = 1.1380
 EFFECTIVE_WIDTH = round(DRAG_COEFFICIENT * FRONTAL_AREA / DRAG_AREA_PER_METRE_2D, 3)
 
 # ---------------------------------------------------------------------------------------------

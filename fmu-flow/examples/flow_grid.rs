@@ -9,7 +9,7 @@
 //! from them, which is the noise floor for the change between grids.
 //!
 //! Usage: flow_grid [grids...], each a base spacing in m optionally followed by `:levels` of
-//! the car's refined boxes (default 0.1, the car's default 0.075 and 0.06, each with the car's
+//! the car's refined boxes (default 0.085, the car's default 0.075 and 0.06, each with the car's
 //! default 3 levels).
 
 use std::time::Instant;
@@ -125,7 +125,11 @@ fn main() -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
     if resolutions.is_empty() {
         let levels = DEFAULT_REFINEMENT_LEVELS;
-        resolutions = vec![(0.1, levels), (DEFAULT_RESOLUTION, levels), (0.06, levels)];
+        resolutions = vec![
+            (0.085, levels),
+            (DEFAULT_RESOLUTION, levels),
+            (0.06, levels),
+        ];
     }
     let car = CarDesign::load(&source_resources())?;
     let q = 0.5 * DENSITY * SPEED * SPEED;

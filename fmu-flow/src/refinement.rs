@@ -439,9 +439,17 @@ impl Grid {
         for &(x, y) in &fine.feeds {
             for (q, &(cx, cy)) in VELOCITIES.iter().enumerate().skip(1) {
                 let target = (x as i64 + cx as i64, y as i64 + cy as i64);
-                if fine.region.contains(target.0, target.1)
-                    || coarse.lattice.cell(target.0 as usize, target.1 as usize) != Cell::Fluid
-                {
+                let read = match coarse.lattice.cell(target.0 as usize, target.1 as usize) {
+                    Cell::Fluid => true,
+                    // A slip wall (the road) mirrors what reaches it into the fluid cell
+                    // beside the target, which reads it from this cell.
+                    Cell::SlipWall => {
+                        !fine.region.contains(target.0, y as i64)
+                            && coarse.lattice.cell(target.0 as usize, y) == Cell::Fluid
+                    }
+                    _ => false,
+                };
+                if fine.region.contains(target.0, target.1) || !read {
                     continue;
                 }
                 let mut sum = 0.0f64;

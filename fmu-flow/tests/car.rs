@@ -75,8 +75,8 @@ fn an_empty_domain_in_the_decelerating_frame_stays_uniform() {
     assert!(worst_rho < 1e-4, "{worst_rho}");
 }
 
-/// The loads per metre on the coarse car (a 0.1 m base grid with the car's default refined
-/// boxes) at `SPEED` with the wing at `wing_deg`, after 0.3 s of flow (three car lengths of
+/// The loads per metre on the coarse car (an 85 mm base grid with the car's default refined
+/// boxes; on coarser ones the wing at 50 degrees no longer fits its box) at `SPEED` with the wing at `wing_deg`, after 0.3 s of flow (three car lengths of
 /// air).
 fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
     let k = Kinematics {
@@ -84,7 +84,7 @@ fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
         ..cruising()
     };
     let mut flow =
-        FlowSimulation::new(settings(car().geometry(car().design_cg), 0.1), k, 0.0).unwrap();
+        FlowSimulation::new(settings(car().geometry(car().design_cg), 0.085), k, 0.0).unwrap();
     flow.warm_up(&k, 0.3).unwrap();
     flow.loads()
 }
@@ -94,7 +94,7 @@ fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
     for wing_deg in [0.0, 50.0] {
         let loads = cruising_loads(wing_deg);
         println!(
-            "car at 40.31 m/s, 0.1 m base grid refined 3 times, wing at {wing_deg} degrees, per metre: {loads:?}"
+            "car at 40.31 m/s, 85 mm base grid refined 3 times, wing at {wing_deg} degrees, per metre: {loads:?}"
         );
         assert!(loads.total().fx < 0.0 && loads.body.fx < 0.0, "{loads:?}");
         assert!(loads.wing.is_finite(), "{loads:?}");

@@ -217,10 +217,10 @@ impl Slave for Vehicle {
             .start(10.0),
         V::real_parameter("mf_C", 27, |s| s.params.tyre.magic_formula.c, |s, v| s.params.tyre.magic_formula.c = v)
             .describe("Magic Formula shape factor C")
-            .start(1.75),
+            .start(1.65),
         V::real_parameter("mf_D", 28, |s| s.params.tyre.magic_formula.d, |s, v| s.params.tyre.magic_formula.d = v)
             .describe("Magic Formula peak factor D: the tyre's own peak friction on a nominal road")
-            .start(1.234),
+            .start(1.225),
         V::real_parameter("mf_E", 29, |s| s.params.tyre.magic_formula.e, |s, v| s.params.tyre.magic_formula.e = v)
             .describe("Magic Formula curvature factor E")
             .start(0.97),
@@ -265,7 +265,7 @@ impl Slave for Vehicle {
             .start(40.31),
         V::real_parameter("friction_speed_decay", 42, |s| s.params.tyre.friction_speed_decay, |s, v| s.params.tyre.friction_speed_decay = v)
             .describe("Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)")
-            .start(0.10),
+            .start(0.13),
         V::real_parameter("stop_speed", 40, |s| s.params.stop_speed, |s, v| s.params.stop_speed = v)
             .describe("Speed below which the car counts as stopped and the run ends")
             .unit("m/s")

@@ -64,32 +64,32 @@ impl MagicFormula {
     };
 
     /// Nominal dry-asphalt passenger-car tyre used by the study:
-    /// B = 10, C = 1.75, D = 1.234, E = 0.97, calibrated (with the sliding-speed decay
-    /// [`Tyre::friction_speed_decay`] 0.10 of [`Tyre::study_default`]) so that the coupled
+    /// B = 10, C = 1.65, D = 1.225, E = 0.97, calibrated (with the sliding-speed decay
+    /// [`Tyre::friction_speed_decay`] 0.13 of [`Tyre::study_default`]) so that the coupled
     /// scenario A reproduces the study's full-scale stop (`cargo xtask braking`).
     ///
     /// B and E are the MathWorks dry-tarmac set's
     /// ([`MagicFormula::SIMSCAPE_DRY_TARMAC`], Simscape Driveline
     /// "Tire-Road Interaction (Magic Formula)",
     /// <https://www.mathworks.com/help/sdl/ref/tireroadinteractionmagicformula.html>).
-    /// C is lowered from its 1.9 towards the 1.65 Pacejka gives as typical of
-    /// longitudinal force: the curve falls less past its peak. On the study's road
-    /// (scale 0.71) the peak sits at a slip ratio of 0.19 and a locked wheel keeps 0.95
-    /// of the peak before the sliding-speed decay.
+    /// C is lowered from its 1.9 to the 1.65 Pacejka gives as typical of longitudinal
+    /// force: the curve falls less past its peak. On the study's road (scale 0.71) the peak
+    /// sits at a slip ratio of 0.28 and a locked wheel keeps 0.977 of the peak before the
+    /// sliding-speed decay.
     ///
     /// D is the tyre's own peak friction. The study scales it by the road factor 0.71
     /// (Adams-style), and the measured stop from 40.31 m/s (111 m, 5.34 s, 0.5 s ramp)
     /// implies about 0.8 g sustained; with D = 1.0 the best a perfectly used tyre could
-    /// give is 0.71 g. D = 1.234 gives a scaled peak of 0.876; a wheel locked at 40 m/s
-    /// then slides at 0.67 (0.95 x 0.876 x the decay factor 0.806), at 5 m/s at 0.81.
+    /// give is 0.71 g. D = 1.225 gives a scaled peak of 0.870; a wheel locked at 40 m/s
+    /// then slides at 0.65 (0.977 x 0.870 x the decay factor 0.763), at 5 m/s at 0.82.
     /// D lies within the 0.9 to 1.7 "typical range" of the Pacejka '94 longitudinal
     /// friction coefficient (parameter b2 / 1000, sample value 1.1) in Edy, "Pacejka '94
     /// parameters explained - a comprehensive guide",
     /// <http://www.edy.es/dev/docs/pacejka-94-parameters-explained-a-comprehensive-guide/>.
     pub const NOMINAL_DRY: Self = Self {
         b: 10.0,
-        c: 1.75,
-        d: 1.234,
+        c: 1.65,
+        d: 1.225,
         e: 0.97,
     };
 
@@ -296,13 +296,13 @@ impl Tyre {
     /// The study's tyre: [`MagicFormula::NOMINAL_DRY`], road scale 0.71,
     /// free radius 0.261 m, vertical stiffness 310 N/mm, vertical damping
     /// 3.1 N s/mm, rolling resistance 0.012, low-speed threshold 1.0 m/s, friction decay
-    /// with sliding speed 0.10.
+    /// with sliding speed 0.13.
     ///
     /// The decay is not the study's (it gives none) but calibrated with D on scenario A:
     /// without it no D matches both the measured distance and time (a D that stops in
-    /// 5.34 s stops in 108.6 m, not 111 m), because the CFD's drag and downforce add
-    /// grip at speed while the test car braked harder as it slowed. 0.10 means 9 % less
-    /// grip sliding at 60 km/h than at rest and 19 % less at 145 km/h, the order of the
+    /// 5.34 s stops in 108.0 m, not 111 m), because the CFD's drag and downforce add
+    /// grip at speed while the test car braked harder as it slowed. 0.13 means 12 % less
+    /// grip sliding at 60 km/h than at rest and 24 % less at 145 km/h, the order of the
     /// speed gradient of locked-wheel skid tests on dry asphalt.
     pub const fn study_default() -> Self {
         Self {
@@ -313,7 +313,7 @@ impl Tyre {
             vertical_damping: 3100.0,
             rolling_resistance: 0.012,
             low_speed: 1.0,
-            friction_speed_decay: 0.10,
+            friction_speed_decay: 0.13,
         }
     }
 
@@ -449,7 +449,7 @@ mod tests {
             let rel = (slope - mf.slip_stiffness()).abs() / mf.slip_stiffness();
             assert!(rel < 1e-6, "slope {slope} vs BCD {}", mf.slip_stiffness());
         }
-        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.75 * 1.234);
+        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.65 * 1.225);
     }
 
     #[test]
@@ -537,7 +537,7 @@ mod tests {
         assert!((0.05..=0.25).contains(&peak_slip), "peak slip {peak_slip}");
         assert!(peak > sliding, "locked tyre must brake less than at peak");
         assert!(sliding / peak > 0.7 && sliding / peak < 0.98);
-        assert!((peak - 0.71 * 1.234).abs() < 1e-9);
+        assert!((peak - 0.71 * 1.225).abs() < 1e-9);
     }
 
     #[test]
@@ -637,7 +637,7 @@ mod tests {
         let road = tyre.road_magic_formula();
         let kappa = -road.peak_slip();
         let fx = tyre.longitudinal_force(3000.0, kappa);
-        assert!((fx + 3000.0 * 0.71 * 1.234).abs() < 1e-9, "{fx}");
+        assert!((fx + 3000.0 * 0.71 * 1.225).abs() < 1e-9, "{fx}");
         // Friction scales the peak, not the slip stiffness.
         assert!((road.slip_stiffness() - tyre.magic_formula.slip_stiffness()).abs() < 1e-12);
         assert!(road.peak_slip() < tyre.magic_formula.peak_slip());

@@ -46,7 +46,7 @@ fn run_short(scenario: &str) -> Vec<Vec<f64>> {
         "--stop-time",
         "0.2",
         "--set",
-        "flow.resolution=0.1",
+        "flow.resolution=0.085",
         "--set",
         "flow.warmup_time=0.1",
         "--set",

@@ -47,7 +47,7 @@ const LONG_CFD: [(&str, &[&str]); 3] = [
     (
         "scenarios/braking-stationary.toml",
         &[
-            "flow.resolution=0.1",
+            "flow.resolution=0.085",
             "flow.warmup_time=0.05",
             "flow.cache_dir=off",
         ],
@@ -55,7 +55,7 @@ const LONG_CFD: [(&str, &[&str]); 3] = [
     (
         "scenarios/braking-moving-wing.toml",
         &[
-            "flow.resolution=0.1",
+            "flow.resolution=0.085",
             "flow.warmup_time=0.05",
             "flow.cache_dir=off",
         ],

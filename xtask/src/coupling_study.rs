@@ -1,5 +1,5 @@
 //! `cargo xtask coupling-study [SYSTEM...]`: how much the coupling scheme and step change the
-//! study's answers. Scenario A and B (CFD on a coarse 0.1 m base grid with the car's refined boxes, and their quasi-steady
+//! study's answers. Scenario A and B (CFD on a coarse 85 mm base grid with the car's refined boxes, and their quasi-steady
 //! variants) and the beam rig (CFD on its default 2.5 mm grid) run with Jacobi and
 //! Gauss-Seidel at communication steps of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
 //! and max downforce (the beam: frequency and peak-to-peak amplitude) with the difference to
@@ -45,13 +45,13 @@ const STUDIES: [Study; 5] = [
     Study {
         key: "stationary-cfd",
         system: "scenarios/braking-stationary.toml",
-        sets: &["flow.resolution=0.1"],
+        sets: &["flow.resolution=0.085"],
         kind: Kind::Braking,
     },
     Study {
         key: "moving_wing-cfd",
         system: "scenarios/braking-moving-wing.toml",
-        sets: &["flow.resolution=0.1"],
+        sets: &["flow.resolution=0.085"],
         kind: Kind::Braking,
     },
     Study {
