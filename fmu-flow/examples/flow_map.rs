@@ -57,6 +57,8 @@ fn main() -> Result<()> {
         configuration: "car".into(),
         resolution,
         refinement_levels: car.geometry(car.design_cg).default_refinement_levels,
+        // `car.json`'s width, measured on the default grid.
+        effective_width: (resolution == DEFAULT_RESOLUTION).then_some(car.effective_width),
         speed: SPEED,
         develop_time: develop,
         average_time: average,

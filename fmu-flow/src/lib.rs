@@ -311,12 +311,16 @@ impl Flow {
         if !self.params.output_dir.is_empty() {
             log.warning("model = quasi-steady solves no flow: output_dir gets no pictures");
         }
-        self.quasi_steady = Some(QuasiSteady::new(
-            map,
-            settings.density,
-            settings.span,
-            &self.inputs,
-        ));
+        let span = match map.effective_width {
+            Some(width) if self.params.span == 0.0 => {
+                log.event(&format!(
+                    "quasi-steady loads over the map's own effective width, {width} m"
+                ));
+                width
+            }
+            _ => settings.span,
+        };
+        self.quasi_steady = Some(QuasiSteady::new(map, settings.density, span, &self.inputs));
         Ok(())
     }
 

@@ -58,6 +58,12 @@ pub struct CoefficientMap {
     /// Levels of the configuration's refined boxes the CFD runs used (0: a uniform grid).
     #[serde(default)]
     pub refinement_levels: u32,
+    /// The effective width (m) that matches this map's grid: the reference car's drag area
+    /// over the 2D drag area the map's grid gives at the design state. The Flow FMU
+    /// multiplies the map by it unless `span` is set, so a map measured on another grid
+    /// than the CFD's default keeps its own 3D drag. `None`: the configuration's width.
+    #[serde(default)]
+    pub effective_width: Option<f64>,
     /// Speed of the CFD runs (m/s).
     pub speed: f64,
     /// Flow time each run developed from uniform flow before averaging (s).
@@ -108,6 +114,14 @@ impl CoefficientMap {
 
     /// Checks the axes and the coefficient arrays; the message names the first problem.
     pub fn check(&self) -> Result<(), String> {
+        if let Some(width) = self
+            .effective_width
+            .filter(|w| !(w.is_finite() && *w > 0.0))
+        {
+            return Err(format!(
+                "effective_width = {width} m is not a positive width"
+            ));
+        }
         for (name, axis) in [
             ("wing_angle", &self.wing_angle),
             ("pitch", &self.pitch),
@@ -290,6 +304,7 @@ mod tests {
             configuration: "car".into(),
             resolution: 0.035,
             refinement_levels: 0,
+            effective_width: None,
             speed: 40.0,
             develop_time: 1.0,
             average_time: 1.0,

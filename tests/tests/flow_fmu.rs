@@ -190,9 +190,13 @@ fn the_quasi_steady_car_gives_its_maps_coefficients_times_the_dynamic_pressure()
         serde_json::from_str(&text).expect(path)
     };
     let map = read("resources/maps/car-quasi-steady.json");
-    let width = read("resources/geometry/car.json")["effective_width_m"]
-        .as_f64()
-        .expect("the effective width");
+    // The width the map was measured with, where it says (a map from another grid than
+    // the CFD's default), else the car's.
+    let width = map["effective_width"].as_f64().unwrap_or_else(|| {
+        read("resources/geometry/car.json")["effective_width_m"]
+            .as_f64()
+            .expect("the effective width")
+    });
     let axis = |name: &str| -> Vec<f64> {
         map[name]
             .as_array()
