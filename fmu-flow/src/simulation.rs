@@ -503,17 +503,10 @@ impl FlowSimulation {
     /// Inlet (left), outlet with its sponge (right), floor and ceiling of the root lattice.
     fn build_boundaries(&mut self) {
         let turbulent = self.turbulence.is_some();
-        let sponge_width = match self.settings.geometry.domain.outlet_sponge {
-            length if length > 0.0 => (length / self.scaling.dx).round() as usize,
-            _ => 0,
-        };
+        let length = self.settings.geometry.domain.outlet_sponge;
+        let sponge_cells = (length > 0.0).then(|| (length / self.scaling.dx).round() as usize);
         let lattice = self.grid.lattice_mut(0);
         let (nx, ny) = (lattice.nx(), lattice.ny());
-        let width = if sponge_width > 0 {
-            sponge_width
-        } else {
-            nx / 8
-        };
         for x in 0..nx {
             // The road is a slip floor with a wall model ([`crate::wall_function`]).
             lattice.set_slip_wall(x, 0);
@@ -524,7 +517,8 @@ impl FlowSimulation {
             lattice.set_boundary(nx - 1, y, Cell::Outlet);
         }
         lattice.sponge = Some(Sponge {
-            width: width.clamp(8, nx / 2),
+            // At most half the domain, and never thinner than 8 cells.
+            width: sponge_cells.unwrap_or(nx / 8).min(nx / 2).max(8),
             strength: 0.2,
             // Behind a turbulent inlet the layer would damp the turbulence it lets in.
             inlet_width: if turbulent { 0 } else { (nx / 16).max(4) },

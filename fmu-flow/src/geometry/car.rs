@@ -175,6 +175,9 @@ impl CarDesign {
                 below: cg.1,
                 above: 5.0,
                 floor: Floor::Road,
+                // The last 5 m, from the end of the level-1 box on: with the default eighth
+                // (2 m) a strong wake vortex stayed trapped 4-8 m behind the CG, held
+                // against the stream by its image in the road.
                 outlet_sponge: 5.0,
             },
             reference_length: self.length,
