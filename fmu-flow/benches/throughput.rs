@@ -192,13 +192,7 @@ fn stream_lattice(side: usize, tau: f64, stream: f64) -> Lattice {
         tau,
         smagorinsky: 0.1,
     };
-    let mut lattice = Lattice::new(side, side, relaxation);
-    for y in 0..side {
-        for x in 0..side {
-            lattice.set_equilibrium(x, y, 1.0, stream, 0.0);
-        }
-    }
-    lattice
+    Lattice::filled(side, side, relaxation, |_, _| (1.0, stream, 0.0))
 }
 
 /// The best and the median of the blocks' rates.

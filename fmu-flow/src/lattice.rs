@@ -197,6 +197,24 @@ impl Lattice {
         }
     }
 
+    /// An `nx` x `ny` lattice of fluid in equilibrium at `state(x, y)` = (density, velocity x,
+    /// velocity y) in each cell (lattice units).
+    pub fn filled(
+        nx: usize,
+        ny: usize,
+        relaxation: Relaxation,
+        state: impl Fn(usize, usize) -> (f64, f64, f64),
+    ) -> Self {
+        let mut lattice = Self::new(nx, ny, relaxation);
+        for y in 0..ny {
+            for x in 0..nx {
+                let (rho, ux, uy) = state(x, y);
+                lattice.set_equilibrium(x, y, rho, ux, uy);
+            }
+        }
+        lattice
+    }
+
     /// Makes `(x, y)` an inlet (left edge) or outlet (right edge) cell.
     pub fn set_boundary(&mut self, x: usize, y: usize, cell: Cell) {
         self.cells[y * self.nx + x] = cell;

@@ -526,13 +526,7 @@ mod tests {
             tau,
             smagorinsky: 0.1,
         };
-        let mut lattice = Lattice::new(nx, ny, relaxation);
-        for y in 0..ny {
-            for x in 0..nx {
-                lattice.set_equilibrium(x, y, 1.0, u.0, u.1);
-            }
-        }
-        lattice
+        Lattice::filled(nx, ny, relaxation, |_, _| (1.0, u.0, u.1))
     }
 
     fn region(x0: usize, x1: usize, y0: usize, y1: usize) -> Region {
@@ -566,13 +560,14 @@ mod tests {
     #[test]
     fn mass_is_conserved_across_the_interfaces() {
         // A density bump running through a block and a block inside it, on a periodic lattice.
-        let mut lattice = stream(60, 40, (0.05, 0.01), 0.51);
-        for y in 0..40 {
-            for x in 0..60 {
-                let r2 = ((x as f64 - 12.0).powi(2) + (y as f64 - 20.0).powi(2)) / 16.0;
-                lattice.set_equilibrium(x, y, 1.0 + 0.01 * (-r2).exp(), 0.05, 0.01);
-            }
-        }
+        let relaxation = Relaxation {
+            tau: 0.51,
+            smagorinsky: 0.1,
+        };
+        let lattice = Lattice::filled(60, 40, relaxation, |x, y| {
+            let r2 = ((x as f64 - 12.0).powi(2) + (y as f64 - 20.0).powi(2)) / 16.0;
+            (1.0 + 0.01 * (-r2).exp(), 0.05, 0.01)
+        });
         let mut grid = Grid::new(lattice);
         let middle = grid.refine(0, region(20, 44, 6, 34)).unwrap();
         grid.refine(middle, region(10, 30, 12, 40)).unwrap();

@@ -13,13 +13,7 @@ const RELAXATION: Relaxation = Relaxation {
 
 /// A periodic `nx` x `ny` box of fluid moving uniformly at `velocity` (lattice units).
 pub fn uniform_box(nx: usize, ny: usize, velocity: (f64, f64)) -> Lattice {
-    let mut lattice = Lattice::new(nx, ny, RELAXATION);
-    for y in 0..ny {
-        for x in 0..nx {
-            lattice.set_equilibrium(x, y, 1.0, velocity.0, velocity.1);
-        }
-    }
-    lattice
+    Lattice::filled(nx, ny, RELAXATION, |_, _| (1.0, velocity.0, velocity.1))
 }
 
 /// A circle of `radius` at `position` moving at `velocity` (lattice units).

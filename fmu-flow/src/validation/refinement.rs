@@ -149,13 +149,7 @@ fn uniform_and_refined(
         tau,
         smagorinsky: 0.0,
     };
-    let mut lattice = Lattice::new(nx, ny, relaxation);
-    for y in 0..ny {
-        for x in 0..nx {
-            let (rho, ux, uy) = initial(x as f64, y as f64);
-            lattice.set_equilibrium(x, y, rho, ux, uy);
-        }
-    }
+    let lattice = Lattice::filled(nx, ny, relaxation, |x, y| initial(x as f64, y as f64));
     let mut refined = Grid::new(lattice.clone());
     refined
         .refine(0, region)
