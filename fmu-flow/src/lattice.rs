@@ -175,6 +175,14 @@ pub struct Lattice {
     /// Scratch list of one row's crossings of a polygon's edges.
     #[serde(skip)]
     row_crossings: Vec<f64>,
+    /// Under [`WallCollision::Rebuilt`]: each linked node's populations from bodies as the
+    /// step's pre-pass rebuilt them, in the link table's order; empty otherwise. Scratch,
+    /// kept to avoid allocating every step.
+    #[serde(skip)]
+    wall_rebuilds: Vec<wall_rebuild::RebuiltNode>,
+    /// Under [`WallCollision::Rebuilt`]: each body's mass exchange in the step (scratch).
+    #[serde(skip)]
+    body_mass: Vec<wall_rebuild::BodyMass>,
 }
 
 /// How the fluid nodes next to a body (those with links into it) get the populations that
@@ -233,6 +241,8 @@ impl Lattice {
             spare_runs: Vec::new(),
             placed_outline: Vec::new(),
             row_crossings: Vec::new(),
+            wall_rebuilds: Vec::new(),
+            body_mass: Vec::new(),
         }
     }
 
@@ -612,6 +622,25 @@ impl Lattice {
             force: self.force,
             road: self.road,
             walls: self.wall_collision,
+            wall_rebuilds: &[],
+            body_mass: &[],
+        };
+        let parallel = self.cells.len() >= PARALLEL_CELLS;
+        let context = if self.wall_collision == WallCollision::Rebuilt {
+            wall_rebuild::rebuild_wall_nodes(
+                &context,
+                &mut self.wall_rebuilds,
+                &mut self.body_mass,
+                self.bodies.len(),
+                parallel,
+            );
+            StepContext {
+                wall_rebuilds: &self.wall_rebuilds,
+                body_mass: &self.body_mass,
+                ..context
+            }
+        } else {
+            context
         };
         let params = Params::new(self.relaxation, self.force);
         let kernel = run_kernel(&params);
@@ -638,7 +667,7 @@ impl Lattice {
             }
             context.general_cells(&mut out, y, x..nx);
         };
-        if self.cells.len() >= PARALLEL_CELLS {
+        if parallel {
             self.scratch
                 .par_chunks_mut(9 * nx)
                 .zip(self.rho.par_chunks_mut(nx))
@@ -874,6 +903,10 @@ struct StepContext<'a> {
     road: Option<Road>,
     /// How the nodes with body links close their wall populations and collide.
     walls: WallCollision,
+    /// Under [`WallCollision::Rebuilt`], once the pre-pass has run: the rebuilt wall nodes,
+    /// in the link table's order, and each body's mass exchange.
+    wall_rebuilds: &'a [wall_rebuild::RebuiltNode],
+    body_mass: &'a [wall_rebuild::BodyMass],
 }
 
 impl StepContext<'_> {
@@ -897,18 +930,15 @@ impl StepContext<'_> {
     fn momentum_exchange(&self, bodies: &[Body], loads: &mut [(f64, f64, f64)]) {
         let (nx, ny) = (self.nx, self.ny);
         loads.fill((0.0, 0.0, 0.0));
-        for node in self.links.nodes() {
+        for (index, node) in self.links.nodes().iter().enumerate() {
             let (x, y) = (node.cell % nx, node.cell / nx);
-            let rebuilt = (self.walls == WallCollision::Rebuilt)
-                .then(|| self.wall_closed_populations(x, y).0);
-            for p in 1..9 {
-                let Some(link) = node.links[p].as_ref() else {
-                    continue;
-                };
+            let rebuilt = self.wall_rebuilds.get(index);
+            for (p, link) in node.links.iter().enumerate().skip(1) {
+                let Some(link) = link else { continue };
                 let q = OPPOSITE[p];
                 let outgoing = self.source[(y * 9 + q) * nx + x] as f64 + WEIGHTS[q];
-                let incoming = match &rebuilt {
-                    Some(f) => f[p],
+                let incoming = match rebuilt {
+                    Some(rebuilt) => rebuilt.population(p, link, self.body_mass),
                     None => bounce_from_body(self.source, self.cells, link, nx, ny, x, y, p),
                 };
                 let (cx, cy) = (VELOCITIES[q].0 as f64, VELOCITIES[q].1 as f64);
@@ -956,6 +986,20 @@ impl StepContext<'_> {
     /// bodies rebuilt under [`WallCollision::Rebuilt`], and the body force on it (the uniform
     /// force plus the road's wall shear right above a slip floor).
     fn wall_closed_populations(&self, x: usize, y: usize) -> ([f64; 9], (f64, f64)) {
+        let (f, force) = self.forced_pull(x, y);
+        let cell = y * self.nx + x;
+        match (self.links.index(cell), self.links.node(cell)) {
+            (Some(index), Some(links)) if index < self.wall_rebuilds.len() => (
+                self.wall_rebuilds[index].close(links, &f, self.body_mass),
+                force,
+            ),
+            _ => (f, force),
+        }
+    }
+
+    /// The populations (full values) fluid cell `(x, y)` pulls this step, and the body force
+    /// on it: the uniform force plus the road's wall shear right above a slip floor.
+    fn forced_pull(&self, x: usize, y: usize) -> ([f64; 9], (f64, f64)) {
         let nx = self.nx;
         let f = self.pull(x, y);
         let force = match self.road {
@@ -966,12 +1010,7 @@ impl StepContext<'_> {
             }
             _ => self.force,
         };
-        match self.links.node(y * nx + x) {
-            Some(links) if self.walls == WallCollision::Rebuilt => {
-                (self.rebuild_from_wall(x, y, links, &f, force), force)
-            }
-            _ => (f, force),
-        }
+        (f, force)
     }
 
     /// The populations (full values) that fluid cell `(x, y)` pulls from its neighbours,

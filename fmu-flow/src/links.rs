@@ -88,6 +88,15 @@ impl LinkTable {
         self.slot[cell] != NONE
     }
 
+    /// The index in [`LinkTable::nodes`] of `cell`'s node, if it has links.
+    #[inline(always)]
+    pub fn index(&self, cell: usize) -> Option<usize> {
+        match self.slot[cell] {
+            NONE => None,
+            index => Some(index as usize),
+        }
+    }
+
     /// The links of `cell` by incoming direction, if it has any.
     #[inline(always)]
     pub fn node(&self, cell: usize) -> Option<&[Option<Link>; 9]> {

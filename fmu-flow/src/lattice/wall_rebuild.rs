@@ -26,21 +26,25 @@
 //!   in proportion to tau - 1/2, to 1.4e-2 to 2.3e-2 at tau 0.8;
 //! - each population from a body becomes `f_i^eq(rho, u_b) + stress part + third-order part -
 //!   3 w_i c_i . F/2` (the first moment the Guo-forced collision expects), the non-force part
-//!   scaled so that the node gets back exactly the mass it sent toward the surface: no fluid
-//!   crosses the wall, and a closed box keeps its mass to round-off (2.8e-9 over 2000 steps in
-//!   `tests/moving.rs`, where interpolated bounce-back drifts by 3.3e-4).
+//!   scaled by one factor per body so that the body's nodes together get back exactly the
+//!   mass they sent toward its surface (plus a moving surface's displacement; [`BodyMass`]):
+//!   no fluid crosses the wall, and a closed box keeps its mass to round-off (2.2e-9 over
+//!   2000 steps in `tests/moving.rs`, where interpolated bounce-back drifts by 3.3e-4).
 //!
-//! The known populations are kept: rebuilding the whole node was more accurate in steady flow
-//! but let a wall-normal velocity grow at the wall in a scratch cut-wall Poiseuille run (q 0.5,
-//! tau 0.52). The momentum exchange uses the rebuilt populations as the ones that came from the
-//! body, so the force is the momentum the fluid received.
+//! A pre-pass of the step ([`rebuild_wall_nodes`]) rebuilds every wall node once, from the
+//! populations the nodes pull, and sums the bodies' mass; the collision and the momentum
+//! exchange then read the stored result. The known populations are kept: rebuilding the whole
+//! node was more accurate in steady flow but let a wall-normal velocity grow at the wall in a
+//! scratch cut-wall Poiseuille run (q 0.5, tau 0.52). The momentum exchange uses the rebuilt
+//! populations as the ones that came from the body, so the force is the momentum the fluid
+//! received.
 
 use super::{Cell, StepContext, wrap};
 use crate::collision::{
     OPPOSITE, VELOCITIES, WEIGHTS, equilibrium, forced_stress, moving_wall_term, stress_part,
     third_order_hermite,
 };
-use crate::links::Link;
+use crate::links::{Link, LinkedNode};
 
 /// The axis neighbours by the direction in which a population arrives from them: the node on
 /// the +x side sends direction 3 (-x), and so on.
@@ -50,58 +54,159 @@ const AXIS_SIDES: [(usize, (i32, i32)); 4] = [(3, (1, 0)), (1, (-1, 0)), (4, (0,
 /// the velocity there.
 type SidePoint = (f64, (f64, f64));
 
-impl StepContext<'_> {
-    /// The pulled populations `f` of fluid node `(x, y)`, which has the links `links`, with
-    /// those arriving from bodies rebuilt (see the module docs) under the body force `force`.
-    pub(super) fn rebuild_from_wall(
+/// One wall node's populations from bodies as the pre-pass rebuilt them, before its bodies'
+/// mass scales (see [`BodyMass`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct RebuiltNode {
+    /// Per incoming direction with a link: the part the body's mass scale multiplies (the
+    /// equilibrium, stress and third-order parts), or, at a node that kept bounce-back, the
+    /// bounced-back population itself.
+    parts: [f64; 9],
+    /// Per incoming direction with a link: the force's first-moment part, never scaled.
+    force: [f64; 9],
+    /// Whether `parts` is rebuilt (scaled) or bounced back (kept).
+    scaled: bool,
+}
+
+impl RebuiltNode {
+    /// The population arriving in direction `p` from `link`'s body, whose mass is `mass`.
+    #[inline]
+    pub(super) fn population(&self, p: usize, link: &Link, mass: &[BodyMass]) -> f64 {
+        if self.scaled {
+            mass[link.body as usize].scale() * self.parts[p] + self.force[p]
+        } else {
+            self.parts[p]
+        }
+    }
+
+    /// The pulled populations `f` of the node, whose links are `links`, with those from
+    /// bodies replaced.
+    pub(super) fn close(
         &self,
-        x: usize,
-        y: usize,
         links: &[Option<Link>; 9],
         f: &[f64; 9],
-        force: (f64, f64),
+        mass: &[BodyMass],
     ) -> [f64; 9] {
+        std::array::from_fn(|p| match &links[p] {
+            Some(link) => self.population(p, link, mass),
+            None => f[p],
+        })
+    }
+}
+
+/// The mass one body exchanges with the fluid in a step, summed over its links: what the
+/// wall nodes sent toward it (plus a moving surface's displacement) less what they get back
+/// unscaled, and the scaled part of what they get back.
+///
+/// The rebuilt parts of all the body's links take one common scale, so that the body as a
+/// whole neither gains nor loses mass while each node may exchange some with it. A curved
+/// surface is a staircase of link midpoints that the tangential flow crosses, so the exact
+/// lattice flow does exchange mass through single nodes' links; forcing each node's balance
+/// to zero (an earlier form) made the DFG 2D-1 drag converge at order 0.67 instead of 2.15
+/// (`docs/validation.md`, "Rebuilt wall populations").
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct BodyMass {
+    /// Mass sent toward the body, less the unscaled part of what comes back.
+    owed: f64,
+    /// The scaled part of what comes back, before the scale.
+    rebuilt: f64,
+}
+
+impl BodyMass {
+    /// The factor on the rebuilt parts that returns exactly the mass owed; 1 for a body
+    /// without rebuilt links.
+    #[inline]
+    fn scale(&self) -> f64 {
+        if self.rebuilt > 0.0 {
+            self.owed / self.rebuilt
+        } else {
+            1.0
+        }
+    }
+}
+
+/// The pre-pass of a step under rebuilt walls: rebuilds every wall node of `context` into
+/// `nodes` (in the link table's order; in parallel when `parallel`) and sums each of the
+/// `bodies` bodies' mass exchange into `mass`. Both buffers are reused from step to step.
+pub(super) fn rebuild_wall_nodes(
+    context: &StepContext,
+    nodes: &mut Vec<RebuiltNode>,
+    mass: &mut Vec<BodyMass>,
+    bodies: usize,
+    parallel: bool,
+) {
+    use rayon::prelude::*;
+    let linked = context.links.nodes();
+    nodes.resize(linked.len(), RebuiltNode::default());
+    let rebuild = |(out, node): (&mut RebuiltNode, &LinkedNode)| {
+        *out = context.rebuild_node(node);
+    };
+    if parallel {
+        nodes
+            .par_iter_mut()
+            .zip(linked.par_iter())
+            .for_each(rebuild);
+    } else {
+        nodes.iter_mut().zip(linked.iter()).for_each(rebuild);
+    }
+    mass.clear();
+    mass.resize(bodies, BodyMass::default());
+    let nx = context.nx;
+    for (rebuilt, node) in nodes.iter().zip(linked) {
+        let (x, y) = (node.cell % nx, node.cell / nx);
+        for (p, link) in node.links.iter().enumerate() {
+            let Some(link) = link else { continue };
+            let toward_wall = OPPOSITE[p];
+            let body = &mut mass[link.body as usize];
+            body.owed += context.source[(y * 9 + toward_wall) * nx + x] as f64
+                + WEIGHTS[toward_wall]
+                + moving_wall_term(p, link.velocity.0, link.velocity.1);
+            if rebuilt.scaled {
+                body.owed -= rebuilt.force[p];
+                body.rebuilt += rebuilt.parts[p];
+            } else {
+                body.owed -= rebuilt.parts[p];
+            }
+        }
+    }
+}
+
+impl StepContext<'_> {
+    /// The populations arriving at wall node `node` from bodies, rebuilt (see the module
+    /// docs) before the mass scale, or bounced back where no link has a fluid node behind it.
+    fn rebuild_node(&self, node: &LinkedNode) -> RebuiltNode {
+        let nx = self.nx;
+        let (x, y) = (node.cell % nx, node.cell / nx);
+        let links = &node.links;
+        let (f, force) = self.forced_pull(x, y);
         let Some(velocity) = self.velocity_at_wall_node(x, y, links) else {
-            return *f;
+            return RebuiltNode {
+                parts: f,
+                force: [0.0; 9],
+                scaled: false,
+            };
         };
         let rho = 1.0 + f.iter().zip(WEIGHTS).map(|(f, w)| f - w).sum::<f64>();
         let WallNonEquilibrium { stress, third } = self
             .finite_differences(x, y, links, velocity, rho)
             .unwrap_or_else(|| WallNonEquilibrium {
-                stress: forced_stress(f, force),
+                stress: forced_stress(&f, force),
                 third: (0.0, 0.0),
             });
         let (ux, uy) = velocity;
-        let force_part = |i: usize| {
+        let mut rebuilt = RebuiltNode {
+            scaled: true,
+            ..RebuiltNode::default()
+        };
+        for i in (1..9).filter(|&i| links[i].is_some()) {
             let (cx, cy) = (VELOCITIES[i].0 as f64, VELOCITIES[i].1 as f64);
-            3.0 * WEIGHTS[i] * (cx * (-0.5 * force.0) + cy * (-0.5 * force.1))
-        };
-        let density_part = |i: usize| {
             let (h_xxy, h_xyy) = third_order_hermite(i);
-            equilibrium(i, rho, ux, uy)
+            rebuilt.parts[i] = equilibrium(i, rho, ux, uy)
                 + stress_part(i, stress)
-                + 13.5 * WEIGHTS[i] * (h_xxy * third.0 + h_xyy * third.1)
-        };
-        // Scaled so that the node gets back exactly the mass it sent toward the surface (plus
-        // a moving wall's displacement): no fluid crosses the wall, as under half-way
-        // bounce-back, and a closed domain keeps its mass to round-off.
-        let (mut sent, mut rebuilt, mut force_mass) = (0.0, 0.0, 0.0);
-        for (i, link) in links.iter().enumerate() {
-            let Some(link) = link else { continue };
-            let toward_wall = OPPOSITE[i];
-            sent += self.source[(y * 9 + toward_wall) * self.nx + x] as f64
-                + WEIGHTS[toward_wall]
-                + moving_wall_term(i, link.velocity.0, link.velocity.1);
-            rebuilt += density_part(i);
-            force_mass += force_part(i);
+                + 13.5 * WEIGHTS[i] * (h_xxy * third.0 + h_xyy * third.1);
+            rebuilt.force[i] = 3.0 * WEIGHTS[i] * (cx * (-0.5 * force.0) + cy * (-0.5 * force.1));
         }
-        let scale = (sent - force_mass) / rebuilt;
-        std::array::from_fn(|i| {
-            if links[i].is_none() {
-                return f[i];
-            }
-            scale * density_part(i) + force_part(i)
-        })
+        rebuilt
     }
 
     /// The velocity of node `(x, y)` extrapolated from the surface along each of its links,
@@ -327,6 +432,68 @@ mod tests {
         );
         let points = [0.3, -1.0, -2.0].map(|s| (s, (u(s), 0.0)));
         assert!((second_derivative(points).0 - 6.0).abs() < 1e-12);
+    }
+
+    /// The mass each body and each wall node exchanged with the fluid in the step `lattice`
+    /// just took from the populations `before`: (per body, largest per node), relative to
+    /// the mass the body's nodes sent toward it.
+    fn exchanged_mass(lattice: &super::super::Lattice, before: &[f32]) -> (Vec<f64>, f64) {
+        let nx = lattice.nx;
+        let mut sent = vec![0.0; lattice.bodies.len()];
+        let mut net = vec![0.0; lattice.bodies.len()];
+        let mut largest_node: f64 = 0.0;
+        for (rebuilt, node) in lattice.wall_rebuilds.iter().zip(lattice.links.nodes()) {
+            let (x, y) = (node.cell % nx, node.cell / nx);
+            let mut node_net = 0.0;
+            for (p, link) in node.links.iter().enumerate() {
+                let Some(link) = link else { continue };
+                let toward_wall = OPPOSITE[p];
+                let out = before[(y * 9 + toward_wall) * nx + x] as f64
+                    + WEIGHTS[toward_wall]
+                    + moving_wall_term(p, link.velocity.0, link.velocity.1);
+                let back = rebuilt.population(p, link, &lattice.body_mass);
+                sent[link.body as usize] += out;
+                net[link.body as usize] += back - out;
+                node_net += back - out;
+            }
+            largest_node = largest_node.max(node_net.abs());
+        }
+        let total: f64 = sent.iter().sum();
+        (
+            net.iter()
+                .zip(&sent)
+                .map(|(net, sent)| net / sent)
+                .collect(),
+            largest_node / total,
+        )
+    }
+
+    #[test]
+    fn each_body_returns_the_mass_its_nodes_send_while_single_nodes_exchange_some() {
+        use crate::validation::moving::{circle, uniform_box};
+        let mut lattice = uniform_box(120, 60, (0.05, 0.01));
+        lattice.wall_collision = super::super::WallCollision::Rebuilt;
+        lattice.add_body(circle(6.3, (30.2, 20.4), (0.0, 0.0)));
+        lattice.add_body(circle(4.1, (70.6, 38.3), (0.0, 0.01)));
+        for _ in 0..300 {
+            lattice.step();
+        }
+        let before = lattice.populations.clone();
+        lattice.step();
+        let (per_body, largest_node) = exchanged_mass(&lattice, &before);
+        println!("per body {per_body:?}, largest node {largest_node:.2e}");
+        for (body, net) in per_body.iter().enumerate() {
+            assert!(
+                net.abs() < 1e-12,
+                "body {body} exchanged {net:.2e} of its mass"
+            );
+        }
+        // A node-wise balance would make this zero; the staircase of a curved surface lets
+        // the tangential flow through single nodes' links.
+        assert!(
+            largest_node > 1e-5,
+            "largest node exchange {largest_node:.2e}"
+        );
     }
 
     #[test]
