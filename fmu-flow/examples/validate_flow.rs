@@ -13,10 +13,12 @@ use fmu_flow::validation::{
     square_cylinder,
 };
 
-/// How every DFG case closes the cylinder's wall: the solver's default, which every
-/// configuration uses; `validate-flow walls` compares it with the others
-/// (`docs/validation.md`, "What moves the lift").
-const DFG_WALLS: WallCollision = WallCollision::Regularized;
+/// How every DFG case closes the cylinder's wall: the rebuilt wall populations, which hold a
+/// cut wall at every tau and converge at second order in drag on the cylinder; the
+/// regularized walls that the car and beam use leave the 2D-2 lift about 1 % short at every
+/// grid. `validate-flow walls` compares the closures (`docs/validation.md`, "What moves the
+/// lift").
+const DFG_WALLS: WallCollision = WallCollision::Rebuilt;
 
 /// How far `value` lies outside `(lo, hi)`; 0 inside.
 fn outside(value: f64, (lo, hi): (f64, f64)) -> f64 {
@@ -46,8 +48,9 @@ fn main() {
         "Up to D = 40 each DFG grid halves the lattice inflow speed when it halves the spacing \
          (diffusive scaling), so the Mach number and its compressibility error (about 2.7 % in \
          Cd at a lattice peak inflow of 0.1) vanish with the spacing; D = 80 keeps D = 40's \
-         speed (error about 0.2 %) to halve the cost. The finest grid is the one the bounds \
-         are judged on: D = 40 for 2D-1, D = 80 for 2D-2 and 2D-3. Every DFG run closes the \
+         speed (error about 0.2 %) to halve the cost; 2D-1 at D = 80 runs 50 D/U (at D = 20 that \
+         is within 1e-4 of 100 D/U in Cd and 1e-5 in dp). The finest grid is the one the \
+         bounds are judged on: D = 80 for every DFG case. Every DFG run closes the \
          cylinder's wall with {DFG_WALLS:?} (`validate-flow walls` compares the closures)."
     );
     println!();
@@ -60,6 +63,7 @@ fn main() {
         (10, 0.05, 30_000),
         (20, 0.025, 120_000),
         (40, 0.0125, 480_000),
+        (80, 0.0125, 480_000),
     ] {
         let (cd, cl, dp) = dfg_2d1(d, u_max, steps, DFG_WALLS);
         println!(
