@@ -3,61 +3,77 @@
 //! `cargo xtask validate-flow` runs finer grids. 2D-1: channel 2.2 x 0.41, cylinder D = 0.1
 //! at (0.2, 0.2), parabolic inflow with U_max = 0.3, nu = 1e-3 (Re 20, steady). Published
 //! bounds: Cd 5.57-5.59, Cl 0.0104-0.0110, pressure difference 0.1172-0.1176.
+//!
+//! Each case runs with both wall closures that matter: the regularized walls that every
+//! configuration uses, and the rebuilt walls that `validate-flow` judges the DFG cases with.
 
 use fmu_flow::lattice::WallCollision;
 use fmu_flow::validation::{dfg_2d1, dfg_2d2, dfg_2d3};
 
+const CLOSURES: [WallCollision; 2] = [WallCollision::Regularized, WallCollision::Rebuilt];
+
 #[test]
 fn dfg_2d1_on_a_coarse_grid() {
-    let (cd, cl, dp) = dfg_2d1(10, 0.05, 25_000, WallCollision::Regularized);
-    println!(
-        "DFG 2D-1, D = 10 cells: Cd {cd:.4} (5.57-5.59), Cl {cl:.4} (0.0104-0.0110), dp {dp:.4} (0.1172-0.1176)"
-    );
-    assert!((cd - 5.58).abs() < 0.3, "Cd {cd}");
-    assert!((dp - 0.1174).abs() < 0.01, "dp {dp}");
-    assert!(cl.abs() < 0.05, "Cl {cl}");
+    for walls in CLOSURES {
+        let (cd, cl, dp) = dfg_2d1(10, 0.05, 25_000, walls);
+        println!(
+            "DFG 2D-1, D = 10 cells, {walls:?}: Cd {cd:.4} (5.57-5.59), Cl {cl:.4} (0.0104-0.0110), dp {dp:.4} (0.1172-0.1176)"
+        );
+        assert!((cd - 5.58).abs() < 0.3, "{walls:?}: Cd {cd}");
+        assert!((dp - 0.1174).abs() < 0.01, "{walls:?}: dp {dp}");
+        assert!(cl.abs() < 0.05, "{walls:?}: Cl {cl}");
+    }
 }
 
 /// 2D-2 (Re 100, U_max = 1.5): vortex shedding. Published bounds: Cd_max 3.22-3.24, Cl_max
 /// 0.99-1.01, Strouhal 0.295-0.305, pressure difference 2.46-2.50. D = 10 cells resolves the
 /// boundary layer with about one cell: Cd_max 3.51 (9 % high), Cl_max 0.87, St 0.297, dp 2.66
-/// (3.25, 0.91, 0.302, 2.52 at D = 20 with half the lattice speed). The bounds catch a solver
-/// that stops shedding, sheds at the wrong rate or loses the force scale.
+/// (3.25, 0.91, 0.302, 2.52 at D = 20 with half the lattice speed); the rebuilt walls give
+/// 3.43, 1.01, 0.297, 2.61 on D = 10. The bounds catch a solver that stops shedding, sheds at the wrong
+/// rate or loses the force scale.
 #[test]
 fn dfg_2d2_sheds_vortices_on_a_coarse_grid() {
-    let result = dfg_2d2(10, 0.1, 22_500, 5_300, None, WallCollision::Regularized);
-    println!("DFG 2D-2, D = 10 cells: {result:?}");
+    for walls in CLOSURES {
+        dfg_2d2_sheds_on_a_coarse_grid_with(walls);
+    }
+}
+
+fn dfg_2d2_sheds_on_a_coarse_grid_with(walls: WallCollision) {
+    let result = dfg_2d2(10, 0.1, 22_500, 5_300, None, walls);
+    println!("DFG 2D-2, D = 10 cells, {walls:?}: {result:?}");
     assert!(
         (result.strouhal - 0.3).abs() < 0.02,
-        "St {}",
+        "{walls:?}: St {}",
         result.strouhal
     );
     assert!(
         (result.cl_max - 1.0).abs() < 0.15,
-        "Cl_max {}",
+        "{walls:?}: Cl_max {}",
         result.cl_max
     );
     assert!(
         result.cd_min > 3.0 && result.cd_max < 4.0,
-        "Cd {}-{}",
+        "{walls:?}: Cd {}-{}",
         result.cd_min,
         result.cd_max
     );
     assert!(
         (result.pressure_difference - 2.48).abs() < 0.35,
-        "dp {}",
+        "{walls:?}: dp {}",
         result.pressure_difference
     );
 }
 
 /// 2D-3: the inflow rises and falls as 1.5 sin(pi t / 8) m/s over 8 s, the direct test of a
 /// time-varying inflow. Published bounds: Cd_max 2.93-2.97, Cl_max 0.47-0.49. On D = 10
-/// cells Cd_max is 12 % high (3.31) and Cl_max 0.36 low; `cargo xtask validate-flow` gives
-/// D = 20.
+/// cells Cd_max is 12 % high (3.31) and Cl_max 0.36 low with the regularized walls, 3.19 and
+/// 0.48 with the rebuilt ones; `cargo xtask validate-flow` runs up to D = 80.
 #[test]
 fn dfg_2d3_follows_a_time_varying_inflow_on_a_coarse_grid() {
-    let (cd_max, cl_max) = dfg_2d3(10, 0.1, WallCollision::Regularized);
-    println!("DFG 2D-3, D = 10 cells: Cd_max {cd_max:.4}, Cl_max {cl_max:.4}");
-    assert!(cd_max > 2.8 && cd_max < 3.6, "Cd_max {cd_max}");
-    assert!(cl_max > 0.3 && cl_max < 0.6, "Cl_max {cl_max}");
+    for walls in CLOSURES {
+        let (cd_max, cl_max) = dfg_2d3(10, 0.1, walls);
+        println!("DFG 2D-3, D = 10 cells, {walls:?}: Cd_max {cd_max:.4}, Cl_max {cl_max:.4}");
+        assert!(cd_max > 2.8 && cd_max < 3.6, "{walls:?}: Cd_max {cd_max}");
+        assert!(cl_max > 0.3 && cl_max < 0.6, "{walls:?}: Cl_max {cl_max}");
+    }
 }
