@@ -188,15 +188,17 @@ pub struct Lattice {
 /// How the fluid nodes next to a body (those with links into it) get the populations that
 /// come from the body, and collide.
 ///
-/// `Trt` and `Rebuilt` are options under test, not the default (`docs/validation.md`, "What
-/// moves the lift"). `Trt` removes the DFG 2D-2 lift's dependence on tau at fixed spacing, but
-/// weakens the shedding on coarse grids (Cl_max 0.33 against 0.88 at D = 10), and at air's
-/// viscosity its odd relaxation time grows without bound: the coarse beam in a symmetric
-/// stream grew 2.4e-3 N of lift in 0.3 s against 6e-6 N (`tests/beam.rs`). `Rebuilt` holds a
-/// cut wall in steady flow at every tau (cut-wall Poiseuille error at most 3.3e-4 at tau 0.505
-/// against 3.6e-2) and conserves mass exactly, and puts the DFG 2D-2 lift in band at D = 80,
-/// but its drag there is out (Cd_max 3.2445), it converges slowly on the cylinder (2D-1's Cd
-/// and dp leave their bands at D = 40), and it has not been tried on the car or the beam.
+/// The configurations (car, beam) use the default; `validate-flow` judges the DFG cylinder
+/// benchmarks with `Rebuilt` (`docs/validation.md`). `Regularized` leaves the DFG 2D-2 lift
+/// about 1 % short at every grid (Cl_max 0.9873 at D = 80 against 0.99-1.01), through a wall
+/// position that moves with tau. `Trt` removes that dependence at fixed spacing, but weakens
+/// the shedding on coarse grids (Cl_max 0.33 against 0.88 at D = 10), and at air's viscosity
+/// its odd relaxation time grows without bound: the coarse beam in a symmetric stream grew
+/// 2.4e-3 N of lift in 0.3 s against 6e-6 N (`tests/beam.rs`). `Rebuilt` holds a cut wall in
+/// steady flow at every tau (cut-wall Poiseuille error at most 3.2e-4 at tau 0.505 against
+/// 3.6e-2), conserves mass exactly and converges at second order in the DFG 2D-1 drag
+/// (5.5842 at D = 40), but has not been tried on the car or the beam (tau - 1/2 about 1e-4,
+/// Smagorinsky, forced frame).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WallCollision {
     /// Like every other node ([`crate::collision::collide`]); every configuration uses it.
@@ -207,9 +209,9 @@ pub enum WallCollision {
     /// not move with the viscosity.
     Trt,
     /// The populations from the body rebuilt from a velocity extrapolated from the surface,
-    /// a finite-difference stress and its third-order companion, at the mass the node sent
-    /// toward the wall, then the regularized collision (the `wall_rebuild` module); the
-    /// momentum exchange uses the rebuilt populations.
+    /// a finite-difference stress and its third-order companion, scaled per body so that the
+    /// body returns the mass its wall nodes sent toward it, then the regularized collision
+    /// (the `wall_rebuild` module); the momentum exchange uses the rebuilt populations.
     Rebuilt,
 }
 
