@@ -989,12 +989,14 @@ impl StepContext<'_> {
     /// force plus the road's wall shear right above a slip floor).
     fn wall_closed_populations(&self, x: usize, y: usize) -> ([f64; 9], (f64, f64)) {
         let (f, force) = self.forced_pull(x, y);
-        let cell = y * self.nx + x;
-        match (self.links.index(cell), self.links.node(cell)) {
-            (Some(index), Some(links)) if index < self.wall_rebuilds.len() => (
-                self.wall_rebuilds[index].close(links, &f, self.body_mass),
-                force,
-            ),
+        match self.links.index(y * self.nx + x) {
+            Some(index) if index < self.wall_rebuilds.len() => {
+                let links = &self.links.nodes()[index].links;
+                (
+                    self.wall_rebuilds[index].close(links, &f, self.body_mass),
+                    force,
+                )
+            }
             _ => (f, force),
         }
     }

@@ -156,11 +156,8 @@ pub(super) fn rebuild_wall_nodes(
         let (x, y) = (node.cell % nx, node.cell / nx);
         for (p, link) in node.links.iter().enumerate() {
             let Some(link) = link else { continue };
-            let toward_wall = OPPOSITE[p];
             let body = &mut mass[link.body as usize];
-            body.owed += context.source[(y * 9 + toward_wall) * nx + x] as f64
-                + WEIGHTS[toward_wall]
-                + moving_wall_term(p, link.velocity.0, link.velocity.1);
+            body.owed += sent_toward_wall(context.source, nx, (x, y), p, link);
             if rebuilt.scaled {
                 body.owed -= rebuilt.force[p];
                 body.rebuilt += rebuilt.parts[p];
@@ -169,6 +166,23 @@ pub(super) fn rebuild_wall_nodes(
             }
         }
     }
+}
+
+/// The mass node `(x, y)` sends toward the body across `link`, whose population arrives in
+/// direction `p`: its post-collision population in the opposite direction in `source` (the
+/// last step's), plus the moving surface's displacement (lattice units).
+#[inline]
+fn sent_toward_wall(
+    source: &[f32],
+    nx: usize,
+    (x, y): (usize, usize),
+    p: usize,
+    link: &Link,
+) -> f64 {
+    let toward_wall = OPPOSITE[p];
+    source[(y * 9 + toward_wall) * nx + x] as f64
+        + WEIGHTS[toward_wall]
+        + moving_wall_term(p, link.velocity.0, link.velocity.1)
 }
 
 impl StepContext<'_> {
@@ -447,10 +461,7 @@ mod tests {
             let mut node_net = 0.0;
             for (p, link) in node.links.iter().enumerate() {
                 let Some(link) = link else { continue };
-                let toward_wall = OPPOSITE[p];
-                let out = before[(y * 9 + toward_wall) * nx + x] as f64
-                    + WEIGHTS[toward_wall]
-                    + moving_wall_term(p, link.velocity.0, link.velocity.1);
+                let out = sent_toward_wall(before, nx, (x, y), p, link);
                 let back = rebuilt.population(p, link, &lattice.body_mass);
                 sent[link.body as usize] += out;
                 net[link.body as usize] += back - out;
