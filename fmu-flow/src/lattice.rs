@@ -12,11 +12,11 @@
 //! their populations. Each row keeps the runs `[x0, x1)` of its interior cells (rebuilt from the
 //! cell kinds whenever they change; a moving body rebuilds only the rows and columns around it,
 //! keeping the runs outside). Over a run, direction `q` pulls from a contiguous slice of its source
-//! row, so the fast path ([`crate::kernel`]) is a branch-free, vectorized loop over nine input and
-//! nine output slices with the collision in `f32`, dispatched at run time to the widest SIMD the
-//! CPU has (AVX-512, AVX2, SSE2; the same bits on each). Every other fluid cell (next to walls,
-//! bodies, slip walls, or on the periodic seam) takes the general path: it pulls population by
-//! population according to its neighbours' kinds and collides in `f64`
+//! row, so the fast path (the `kernel` module) is a branch-free, vectorized loop over nine input
+//! and nine output slices with the collision in `f32`, dispatched at run time to the widest SIMD
+//! the CPU has (AVX-512, AVX2, SSE2; the same bits on each). Every other fluid cell (next to
+//! walls, bodies, slip walls, or on the periodic seam) takes the general path: it pulls
+//! population by population according to its neighbours' kinds and collides in `f64`
 //! ([`crate::collision::collide`]).
 //!
 //! Why `f32` is accurate enough for the fast path: it works on the stored deviations, so the
@@ -25,7 +25,7 @@
 //! last place of the deviations, the same order as the rounding to `f32` storage that the
 //! `f64` path incurs anyway. It is the same operator (same Guo forcing, same Smagorinsky
 //! time): computed in `f64` it reproduces the general path bit for bit, and in `f32` a single
-//! collision agrees with it to about 2e-7 relative (unit test in [`crate::kernel`]). Steady
+//! collision agrees with it to about 2e-7 relative (unit test in the `kernel` module). Steady
 //! flows at fine resolution feel the somewhat higher round-off floor: the Poiseuille error at
 //! 32 rows rises from 2.80e-4 to 3.12e-4.
 //!
@@ -587,17 +587,24 @@ impl Lattice {
         }
     }
 
+    /// The density of `(x, y)` (lattice units), summed in `f64` from its stored populations.
+    ///
+    /// Collision conserves mass, so this is the density of [`Lattice::moments`] without the
+    /// rounding to `f32` storage, whose step (1.2e-7) is too coarse for pressure differences
+    /// at low lattice speed: the dynamic pressure there is only about 1e-5.
+    pub fn density(&self, x: usize, y: usize) -> f64 {
+        (0..9)
+            .map(|q| self.populations[(y * 9 + q) * self.nx + x] as f64 + WEIGHTS[q])
+            .sum()
+    }
+
     /// Total mass of the fluid cells (sum of densities, accumulated in f64).
     pub fn total_mass(&self) -> f64 {
         let nx = self.nx;
         (0..self.ny)
             .flat_map(|y| (0..nx).map(move |x| (x, y)))
             .filter(|&(x, y)| self.cells[y * nx + x] == Cell::Fluid)
-            .map(|(x, y)| {
-                (0..9)
-                    .map(|q| self.populations[(y * 9 + q) * nx + x] as f64 + WEIGHTS[q])
-                    .sum::<f64>()
-            })
+            .map(|(x, y)| self.density(x, y))
             .sum()
     }
 
@@ -605,7 +612,7 @@ impl Lattice {
     /// back from walls) and collides.
     ///
     /// The runs of interior cells of each row go through the vectorized `f32` kernel
-    /// ([`crate::kernel`]), all other fluid cells through the general path.
+    /// (the `kernel` module), all other fluid cells through the general path.
     pub fn step(&mut self) {
         if self.runs.len() != self.ny {
             self.rebuild_all_runs();

@@ -159,13 +159,15 @@ impl DfgChannel {
     ///
     /// Each point's density is extrapolated linearly along x from the two nearest fluid nodes
     /// outside it (interpolated between the rows on either side), so it never reads a node
-    /// inside the cylinder, wherever the nodes fall relative to the surface.
+    /// inside the cylinder, wherever the nodes fall relative to the surface. The densities are
+    /// summed in `f64` ([`Lattice::density`]): one `f32` step of the stored density is 2.3e-5
+    /// in 2D-1's pressure difference at a lattice peak inflow of 0.0125.
     fn pressure_difference(&self, u_phys: f64) -> f64 {
         let lattice = &self.grid.block(self.block).lattice;
         let y = self.centre.1;
         let (y0, ty) = (y.floor() as usize, y - y.floor());
         let column = |x: usize| {
-            let r = |y| lattice.moments(x, y).rho;
+            let r = |y| lattice.density(x, y);
             (1.0 - ty) * r(y0) + ty * r(y0 + 1)
         };
         let front = self.centre.0 - 0.5 * self.d;
