@@ -54,28 +54,38 @@ const AXIS_SIDES: [(usize, (i32, i32)); 4] = [(3, (1, 0)), (1, (-1, 0)), (4, (0,
 /// the velocity there.
 type SidePoint = (f64, (f64, f64));
 
-/// One wall node's populations from bodies as the pre-pass rebuilt them, before its bodies'
+/// One wall node's populations from bodies as the pre-pass built them, before its bodies'
 /// mass scales (see [`BodyMass`]).
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct RebuiltNode {
-    /// Per incoming direction with a link: the part the body's mass scale multiplies (the
-    /// equilibrium, stress and third-order parts), or, at a node that kept bounce-back, the
-    /// bounced-back population itself.
-    parts: [f64; 9],
-    /// Per incoming direction with a link: the force's first-moment part, never scaled.
-    force: [f64; 9],
-    /// Whether `parts` is rebuilt (scaled) or bounced back (kept).
-    scaled: bool,
+#[derive(Clone, Copy, Debug)]
+pub(super) enum RebuiltNode {
+    /// Rebuilt (see the module docs), per incoming direction with a link.
+    Rebuilt {
+        /// The part the body's mass scale multiplies: the equilibrium, stress and
+        /// third-order parts.
+        scaled: [f64; 9],
+        /// The force's first-moment part, never scaled.
+        force: [f64; 9],
+    },
+    /// No link of the node has a fluid node behind it: the populations it pulled, those
+    /// from bodies bounced back, kept as they are.
+    BouncedBack([f64; 9]),
+}
+
+impl Default for RebuiltNode {
+    fn default() -> Self {
+        Self::BouncedBack([0.0; 9])
+    }
 }
 
 impl RebuiltNode {
     /// The population arriving in direction `p` from `link`'s body, whose mass is `mass`.
     #[inline]
     pub(super) fn population(&self, p: usize, link: &Link, mass: &[BodyMass]) -> f64 {
-        if self.scaled {
-            mass[link.body as usize].scale() * self.parts[p] + self.force[p]
-        } else {
-            self.parts[p]
+        match self {
+            Self::Rebuilt { scaled, force } => {
+                mass[link.body as usize].scale() * scaled[p] + force[p]
+            }
+            Self::BouncedBack(pulled) => pulled[p],
         }
     }
 
@@ -158,11 +168,12 @@ pub(super) fn rebuild_wall_nodes(
             let Some(link) = link else { continue };
             let body = &mut mass[link.body as usize];
             body.owed += sent_toward_wall(context.source, nx, (x, y), p, link);
-            if rebuilt.scaled {
-                body.owed -= rebuilt.force[p];
-                body.rebuilt += rebuilt.parts[p];
-            } else {
-                body.owed -= rebuilt.parts[p];
+            match rebuilt {
+                RebuiltNode::Rebuilt { scaled, force } => {
+                    body.owed -= force[p];
+                    body.rebuilt += scaled[p];
+                }
+                RebuiltNode::BouncedBack(pulled) => body.owed -= pulled[p],
             }
         }
     }
@@ -194,11 +205,7 @@ impl StepContext<'_> {
         let links = &node.links;
         let (f, force) = self.forced_pull(x, y);
         let Some(velocity) = self.velocity_at_wall_node(x, y, links) else {
-            return RebuiltNode {
-                parts: f,
-                force: [0.0; 9],
-                scaled: false,
-            };
+            return RebuiltNode::BouncedBack(f);
         };
         let rho = 1.0 + f.iter().zip(WEIGHTS).map(|(f, w)| f - w).sum::<f64>();
         let WallNonEquilibrium { stress, third } = self
@@ -208,19 +215,19 @@ impl StepContext<'_> {
                 third: (0.0, 0.0),
             });
         let (ux, uy) = velocity;
-        let mut rebuilt = RebuiltNode {
-            scaled: true,
-            ..RebuiltNode::default()
-        };
+        let (mut scaled, mut force_part) = ([0.0; 9], [0.0; 9]);
         for i in (1..9).filter(|&i| links[i].is_some()) {
             let (cx, cy) = (VELOCITIES[i].0 as f64, VELOCITIES[i].1 as f64);
             let (h_xxy, h_xyy) = third_order_hermite(i);
-            rebuilt.parts[i] = equilibrium(i, rho, ux, uy)
+            scaled[i] = equilibrium(i, rho, ux, uy)
                 + stress_part(i, stress)
                 + 13.5 * WEIGHTS[i] * (h_xxy * third.0 + h_xyy * third.1);
-            rebuilt.force[i] = 3.0 * WEIGHTS[i] * (cx * (-0.5 * force.0) + cy * (-0.5 * force.1));
+            force_part[i] = 3.0 * WEIGHTS[i] * (cx * (-0.5 * force.0) + cy * (-0.5 * force.1));
         }
-        rebuilt
+        RebuiltNode::Rebuilt {
+            scaled,
+            force: force_part,
+        }
     }
 
     /// The velocity of node `(x, y)` extrapolated from the surface along each of its links,
