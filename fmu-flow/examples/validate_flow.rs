@@ -33,26 +33,58 @@ fn outside(value: f64, (lo, hi): (f64, f64)) -> f64 {
 
 fn main() {
     match std::env::args().nth(1).as_deref() {
-        Some("refinement") => return refinement_only(),
+        None => everything(),
+        Some("refinement") => refinement_only(),
         Some("walls") => {
             cut_wall_table();
-            return wall_closure_table();
+            wall_closure_table();
         }
-        _ => {}
+        Some("dfg-2d1") => {
+            dfg_scaling_note();
+            dfg_2d1_table();
+        }
+        Some(other) => {
+            eprintln!(
+                "validate-flow: unknown case \"{other}\"; expected none (every case), \
+                 refinement, walls or dfg-2d1"
+            );
+            std::process::exit(2);
+        }
     }
+}
+
+/// Every case: the analytic flows, the moving bodies, the DFG cases, the square cylinder
+/// and the refinement cases.
+fn everything() {
     basics_table();
     cut_wall_table();
     moving_body_table();
+    dfg_scaling_note();
+    dfg_2d1_table();
+    let dfg_uniform = dfg_2d2_table();
+    dfg_2d2_speed_table(dfg_uniform.map(|(result, _)| result));
+    dfg_2d3_table();
+    let square_uniform = square_cylinder_table();
+    refinement_table(dfg_uniform, square_uniform);
+}
+
+/// How the DFG grids scale the lattice speed, and which grid the bounds are judged on.
+fn dfg_scaling_note() {
     println!();
     println!(
         "Up to D = 40 each DFG grid halves the lattice inflow speed when it halves the spacing \
          (diffusive scaling), so the Mach number and its compressibility error (about 2.7 % in \
-         Cd at a lattice peak inflow of 0.1) vanish with the spacing; D = 80 keeps D = 40's \
-         speed (error about 0.2 %) to halve the cost; 2D-1 at D = 80 runs 50 D/U (at D = 20 that \
-         is within 1e-4 of 100 D/U in Cd and 1e-5 in dp). The finest grid is the one the \
+         Cd at a lattice peak inflow of 0.1) vanish with the spacing. At D = 80, 2D-2 and 2D-3 keep \
+         D = 40's speed (error about 0.2 %) to halve the cost; 2D-1 halves it once more, as its \
+         pressure difference's band (0.3 % wide) is narrower than that error, and runs 50 D/U \
+         (at D = 20 that is within 1e-4 of 100 D/U in Cd and 1e-5 in dp). The finest grid is the one the \
          bounds are judged on: D = 80 for every DFG case. Every DFG run closes the \
          cylinder's wall with {DFG_WALLS:?} (`validate-flow walls` compares the closures)."
     );
+}
+
+/// DFG 2D-1 at D = 10, 20, 40 and 80.
+fn dfg_2d1_table() {
     println!();
     println!("Schaefer & Turek DFG 2D-1 (Re 20, steady):");
     println!(
@@ -63,7 +95,7 @@ fn main() {
         (10, 0.05, 30_000),
         (20, 0.025, 120_000),
         (40, 0.0125, 480_000),
-        (80, 0.0125, 480_000),
+        (80, 0.00625, 960_000),
     ] {
         let (cd, cl, dp) = dfg_2d1(d, u_max, steps, DFG_WALLS);
         println!(
@@ -76,11 +108,6 @@ fn main() {
     println!(
         "reference bounds: Cd 5.57-5.59, Cl 0.0104-0.0110, dp 0.1172-0.1176 (error: distance outside them)"
     );
-    let dfg_uniform = dfg_2d2_table();
-    dfg_2d2_speed_table(dfg_uniform.map(|(result, _)| result));
-    dfg_2d3_table();
-    let square_uniform = square_cylinder_table();
-    refinement_table(dfg_uniform, square_uniform);
 }
 
 /// The observed order of accuracy of three values on grids refined by 2 each time, and the
