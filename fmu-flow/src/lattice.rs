@@ -1158,6 +1158,40 @@ mod tests {
     }
 
     #[test]
+    fn the_f64_density_is_the_stored_density_without_its_f32_rounding() {
+        let relaxation = Relaxation {
+            tau: 0.6,
+            smagorinsky: 0.0,
+        };
+        let (nx, ny) = (60, 30);
+        let mut lattice = Lattice::new(nx, ny, relaxation);
+        for y in 0..ny {
+            for x in 0..nx {
+                lattice.set_equilibrium(x, y, 1.0, 0.05, 0.0);
+            }
+        }
+        lattice.add_body(Body::at(Shape::Circle { radius: 4.3 }, (20.2, 15.1)));
+        for _ in 0..300 {
+            lattice.step();
+        }
+        let (mut fluid_sum, mut finer) = (0.0, 0);
+        for y in 0..ny {
+            for x in (0..nx).filter(|&x| lattice.cell(x, y) == Cell::Fluid) {
+                let (precise, stored) = (lattice.density(x, y), lattice.moments(x, y).rho);
+                // The f32 density is rounded at 1.2e-7 (and summed in f32 on the fast path).
+                assert!(
+                    (precise - stored).abs() < 3e-7,
+                    "({x}, {y}): {precise} against {stored}"
+                );
+                finer += usize::from(precise != stored);
+                fluid_sum += precise;
+            }
+        }
+        assert!(finer > nx * ny / 2, "only {finer} cells carry more digits");
+        assert!((fluid_sum - lattice.total_mass()).abs() < 1e-9);
+    }
+
+    #[test]
     fn a_turned_concave_polygon_covers_exactly_the_cells_it_contains() {
         let relaxation = Relaxation {
             tau: 0.6,
