@@ -1,5 +1,6 @@
 //! `cargo xtask validate-flow`: the benchmark cases on finer grids, each printed as ours,
-//! reference bounds and error.
+//! reference bounds and error. `validate-flow refinement`, `walls` and `dfg-2d1` run only the
+//! refinement cases, the wall-closure comparison and the DFG 2D-1 table.
 
 use std::time::Instant;
 
