@@ -589,9 +589,10 @@ impl Lattice {
 
     /// The density of `(x, y)` (lattice units), summed in `f64` from its stored populations.
     ///
-    /// Collision conserves mass, so this is the density of [`Lattice::moments`] without the
-    /// rounding to `f32` storage, whose step (1.2e-7) is too coarse for pressure differences
-    /// at low lattice speed: the dynamic pressure there is only about 1e-5.
+    /// Collision conserves mass, so outside a sponge (which relaxes the populations after the
+    /// collision) this is the density of [`Lattice::moments`] without the rounding to `f32`
+    /// storage, whose step (1.2e-7) is too coarse for pressure differences at low lattice
+    /// speed: the dynamic pressure there is only about 1e-5.
     pub fn density(&self, x: usize, y: usize) -> f64 {
         (0..9)
             .map(|q| self.populations[(y * 9 + q) * self.nx + x] as f64 + WEIGHTS[q])
