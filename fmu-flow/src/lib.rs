@@ -14,23 +14,6 @@
 //! sub-cycling lattice steps inside each communication step; [`output`] writes flow-field
 //! pictures and VTK files. This file holds the FMI variables and the `Slave`.
 
-pub mod body;
-pub mod collision;
-pub mod geometry;
-mod kernel;
-pub mod kinematics;
-pub mod lattice;
-mod links;
-pub mod output;
-pub mod prescribed_stop;
-pub mod quasi_steady;
-pub mod refinement;
-pub mod simulation;
-pub mod sponge;
-pub mod turbulence;
-pub mod units;
-pub mod validation;
-pub mod wall_function;
 pub mod warmup_cache;
 
 use std::path::{Path, PathBuf};
@@ -41,11 +24,11 @@ use fmi2::{
 };
 use serde::{Deserialize, Serialize};
 
-use geometry::Configuration;
-use kinematics::Kinematics;
-use output::FieldWriter;
-use quasi_steady::{CoefficientMap, QuasiSteady};
-use simulation::{FlowSettings, FlowSimulation, Loads};
+use flow_solver::geometry::{self, Configuration};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::output::FieldWriter;
+use flow_solver::quasi_steady::{self, CoefficientMap, QuasiSteady};
+use flow_solver::simulation::{self, FlowSettings, FlowSimulation, Loads};
 
 /// The parameters as the host sets them (SI units; 0 for a domain length means the
 /// configuration's default).

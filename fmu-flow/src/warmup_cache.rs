@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::kinematics::Kinematics;
-use crate::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 /// The cache format and solver revision; part of every key.
 pub const FORMAT: u32 = 3;

@@ -75,14 +75,14 @@ pub const TEST_FMUS: &[FmuCrate] = &[FmuCrate {
     model_description: "tests/fmu-fault-injector/modelDescription.xml",
 }];
 
-/// Runs an example of the flow crate in release, passing `args` on.
+/// Runs an example of the flow solver's crate in release, passing `args` on.
 fn flow_example(root: &Path, example: &str, args: &[String]) -> Result<()> {
     let mut command = vec![
         "run",
         "--quiet",
         "--release",
         "-p",
-        "fmu-flow",
+        "flow-solver",
         "--example",
         example,
         "--",
@@ -345,7 +345,7 @@ fn bench(root: &Path, args: &[String]) -> Result<()> {
             "bench",
             "--quiet",
             "-p",
-            "fmu-flow",
+            "flow-solver",
             "--bench",
             "throughput",
             "--",

@@ -1,7 +1,7 @@
 //! Refinement interfaces on coarse grids: a vortex carried across a refined block keeps its
 //! circulation and shape, mass stays, and a sound pulse is hardly reflected.
 
-use fmu_flow::validation::refinement::{pulse_reflection, vortex_crossing};
+use flow_solver::validation::refinement::{pulse_reflection, vortex_crossing};
 
 #[test]
 fn a_vortex_crosses_a_refined_block_unchanged() {

@@ -2,9 +2,9 @@
 //! does not depend on how the communication steps split the time, and parts that go where
 //! the kinematic inputs put them.
 
-use fmu_flow::geometry::{Domain, Floor, Geometry, RefinedBox, beam};
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::simulation::{FlowError, FlowSettings, FlowSimulation};
+use flow_solver::geometry::{Domain, Floor, Geometry, RefinedBox, beam};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::simulation::{FlowError, FlowSettings, FlowSimulation};
 
 const SPEED: f64 = 4.0;
 const EDGE: f64 = 0.05;
@@ -175,11 +175,11 @@ fn invalid_settings_name_the_variable() {
 
 /// The beam in still air, accelerated from rest by the kinematics `at(t)` over 0.02 s; the
 /// mean loads over the last 0.01 s.
-fn accelerated(at: impl Fn(f64) -> Kinematics) -> fmu_flow::simulation::Loads {
+fn accelerated(at: impl Fn(f64) -> Kinematics) -> flow_solver::simulation::Loads {
     let still = Kinematics::default();
     let mut flow = FlowSimulation::new(settings(), still, 0.0).unwrap();
     let step = 0.001;
-    let (mut sum, mut count) = (fmu_flow::simulation::Loads::default(), 0);
+    let (mut sum, mut count) = (flow_solver::simulation::Loads::default(), 0);
     for n in 0..20 {
         let time = n as f64 * step;
         flow.advance(&at(time), time, step).unwrap();

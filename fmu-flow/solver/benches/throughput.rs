@@ -32,10 +32,10 @@
 
 use std::time::Instant;
 
-use fmu_flow::body::{Body, Shape};
-use fmu_flow::collision::Relaxation;
-use fmu_flow::lattice::Lattice;
-use fmu_flow::refinement::{Grid, Region};
+use flow_solver::body::{Body, Shape};
+use flow_solver::collision::Relaxation;
+use flow_solver::lattice::Lattice;
+use flow_solver::refinement::{Grid, Region};
 use rayon::prelude::*;
 
 const SIDE: usize = 1000;

@@ -3,8 +3,8 @@
 //! default domain at 10 and 20 cells. Reference (about 5 % blockage): Strouhal 0.14-0.155,
 //! mean drag 1.45-1.55.
 
-use fmu_flow::geometry::{Domain, Floor, beam::EDGE};
-use fmu_flow::validation::square_cylinder;
+use flow_solver::geometry::{Domain, Floor, beam::EDGE};
+use flow_solver::validation::square_cylinder;
 
 #[test]
 fn a_square_cylinder_sheds_at_the_right_rate_with_the_right_drag() {

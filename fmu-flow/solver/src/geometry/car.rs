@@ -62,10 +62,12 @@ pub const REFINED_BOXES: [RefinedBox; 3] = [
     },
 ];
 
-/// The car's resource files as the crate ships them (for tools and tests run from the
-/// source tree; the FMU reads its own unpacked `resources/`).
+/// The car's resource files in the source tree, `fmu-flow/resources/`, which the Flow FMU
+/// ships (for tools and tests run from the source tree; the FMU reads its own unpacked
+/// `resources/`).
 pub fn source_resources() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
+    let solver = Path::new(env!("CARGO_MANIFEST_DIR"));
+    solver.parent().unwrap_or(solver).join("resources")
 }
 
 /// A resource file that could not be read or makes no sense.

@@ -1,9 +1,9 @@
 //! The sponge layer: a sound pulse running into the outlet comes back much weaker with it
 //! than without it.
 
-use fmu_flow::collision::Relaxation;
-use fmu_flow::lattice::{Cell, Lattice};
-use fmu_flow::sponge::Sponge;
+use flow_solver::collision::Relaxation;
+use flow_solver::lattice::{Cell, Lattice};
+use flow_solver::sponge::Sponge;
 
 const NX: usize = 400;
 

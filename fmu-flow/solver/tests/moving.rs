@@ -2,9 +2,9 @@
 //! Galilean-invariant momentum exchange, checked against frame changes that must not matter,
 //! and the in-line force of an oscillating cylinder against Stokes' added mass.
 
-use fmu_flow::lattice::{Lattice, WallCollision};
-use fmu_flow::refinement::{Grid, Region};
-use fmu_flow::validation::moving::{
+use flow_solver::lattice::{Lattice, WallCollision};
+use flow_solver::refinement::{Grid, Region};
+use flow_solver::validation::moving::{
     circle, oscillating_cylinder, run_with_moving_body, towed_and_fixed, uniform_box,
 };
 

@@ -2,11 +2,11 @@
 //! only the air next to it, and the car makes drag with its wing at zero and in the air-brake
 //! position, on coarse grids.
 
-use fmu_flow::geometry::car::{CarDesign, source_resources};
-use fmu_flow::geometry::{Configuration, Geometry};
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::lattice::Cell;
-use fmu_flow::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::geometry::car::{CarDesign, source_resources};
+use flow_solver::geometry::{Configuration, Geometry};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::lattice::Cell;
+use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 /// The study's initial speed (m/s).
 const SPEED: f64 = 40.31;
@@ -116,7 +116,7 @@ fn the_frames_acceleration_alone_adds_the_froude_krylov_force_and_nothing_else()
     let dt = flow.scaling().dt;
     let steps = (0.3 / dt) as usize;
     let averaged = steps / 3;
-    let mut mean = fmu_flow::simulation::Loads::default();
+    let mut mean = flow_solver::simulation::Loads::default();
     for n in 0..steps {
         flow.advance(&at_rest, n as f64 * dt, dt).unwrap();
         if n >= steps - averaged {
@@ -150,7 +150,7 @@ fn the_frames_acceleration_alone_adds_the_froude_krylov_force_and_nothing_else()
 /// The loads per metre on the coarse car (an 85 mm base grid with the car's default refined
 /// boxes; on coarser ones the wing at 50 degrees no longer fits its box) at `SPEED` with the wing at `wing_deg`, after 0.3 s of flow (three car lengths of
 /// air).
-fn cruising_loads(wing_deg: f64) -> fmu_flow::simulation::PartLoads {
+fn cruising_loads(wing_deg: f64) -> flow_solver::simulation::PartLoads {
     let k = Kinematics {
         wing_angle: wing_deg.to_radians(),
         ..cruising()
@@ -176,9 +176,9 @@ fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
 
 #[test]
 fn the_road_drags_the_air_next_to_it_and_only_that() {
-    use fmu_flow::collision::Relaxation;
-    use fmu_flow::lattice::Lattice;
-    use fmu_flow::wall_function::Road;
+    use flow_solver::collision::Relaxation;
+    use flow_solver::lattice::Lattice;
+    use flow_solver::wall_function::Road;
     let relaxation = Relaxation::for_viscosity(1e-4, 0.0);
     let mut lattice = Lattice::new(16, 8, relaxation);
     for x in 0..16 {
@@ -206,8 +206,8 @@ fn the_road_drags_the_air_next_to_it_and_only_that() {
 
 #[test]
 fn every_pose_of_the_quasi_steady_map_fits_the_default_grid() {
-    use fmu_flow::geometry::car::DEFAULT_RESOLUTION;
-    use fmu_flow::quasi_steady::{CAR_MAP_HEAVE, CAR_MAP_PITCH, CAR_MAP_WING_DEG};
+    use flow_solver::geometry::car::DEFAULT_RESOLUTION;
+    use flow_solver::quasi_steady::{CAR_MAP_HEAVE, CAR_MAP_PITCH, CAR_MAP_WING_DEG};
     let car = car();
     for wing_deg in CAR_MAP_WING_DEG {
         for pitch in CAR_MAP_PITCH {

@@ -4,11 +4,11 @@
 
 use std::time::Instant;
 
-use fmu_flow::lattice::WallCollision;
-use fmu_flow::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
-use fmu_flow::validation::moving::{oscillating_cylinder, towed_and_fixed};
-use fmu_flow::validation::refinement::{pulse_reflection, vortex_crossing};
-use fmu_flow::validation::{
+use flow_solver::lattice::WallCollision;
+use flow_solver::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
+use flow_solver::validation::moving::{oscillating_cylinder, towed_and_fixed};
+use flow_solver::validation::refinement::{pulse_reflection, vortex_crossing};
+use flow_solver::validation::{
     DFG_2D1_BOUNDS, DFG_2D2_BOUNDS, DFG_2D3_BOUNDS, PeriodicResult, RefinedSpan,
     SQUARE_RE100_BOUNDS, SquareCylinderResult, channel_relaxation, dfg_2d1, dfg_2d2, dfg_2d3,
     square_cylinder,
@@ -388,7 +388,7 @@ fn wall_closure_table() {
     println!();
     println!(
         "DFG 2D-1 (Re 20) with each wall closure (TRT wall nodes: Lambda {:.4}):",
-        fmu_flow::collision::WALL_MAGIC
+        flow_solver::collision::WALL_MAGIC
     );
     println!(
         "{:>4} {:>7} {:>6}  {:>11} {:>8} {:>8} {:>8}",

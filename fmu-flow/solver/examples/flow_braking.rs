@@ -13,12 +13,12 @@
 use std::io::Write;
 use std::time::Instant;
 
-use fmu_flow::geometry::car::{
+use flow_solver::geometry::car::{
     CarDesign, DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION, source_resources,
 };
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::prescribed_stop::{SPEED, prescribed_stop};
-use fmu_flow::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 const STEP: f64 = 0.005;
 /// Flow developed at the initial speed before the stop, as the Flow FMU's warm-up (s).

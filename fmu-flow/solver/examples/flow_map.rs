@@ -10,13 +10,13 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::quasi_steady::{
+use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::quasi_steady::{
     CAR_MAP_HEAVE, CAR_MAP_PITCH, CAR_MAP_WING_DEG, CoefficientMap, PartCoefficients, map_path,
     measure_point,
 };
-use fmu_flow::simulation::FlowSettings;
+use flow_solver::simulation::FlowSettings;
 
 const SPEED: f64 = 40.31;
 const STEP: f64 = 0.005;

@@ -14,11 +14,11 @@
 
 use std::time::Instant;
 
-use fmu_flow::geometry::car::{
+use flow_solver::geometry::car::{
     CarDesign, DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION, source_resources,
 };
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::simulation::{FlowSettings, FlowSimulation, PartLoads};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
 const SPEED: f64 = 40.31;
 /// The air density of [`FlowSettings::in_air`] (kg/m^3), for the dynamic pressure.

@@ -1,14 +1,14 @@
 //! The car's flow through the study's whole emergency stop on the default grid, driven by the
-//! prescribed input history of [`fmu_flow::prescribed_stop`] (the wing swinging to 50
+//! prescribed input history of [`flow_solver::prescribed_stop`] (the wing swinging to 50
 //! degrees, the body diving): the flow stays finite, and the loads jump from one
 //! communication step to the next no more than the developed flow at full speed already
 //! does with the wing held at 0 or 50 degrees. Nodes that the moving parts cover and
 //! uncover would show as jumps on top of those.
 
-use fmu_flow::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
-use fmu_flow::kinematics::Kinematics;
-use fmu_flow::prescribed_stop::{SPEED, prescribed_stop};
-use fmu_flow::simulation::{FlowSettings, FlowSimulation, PartLoads};
+use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
 /// The master's communication step in the braking scenarios (s).
 const STEP: f64 = 0.005;

@@ -7,8 +7,8 @@
 //! Each case runs with both wall closures that matter: the regularized walls that every
 //! configuration uses, and the rebuilt walls that `validate-flow` judges the DFG cases with.
 
-use fmu_flow::lattice::WallCollision;
-use fmu_flow::validation::{dfg_2d1, dfg_2d2, dfg_2d3};
+use flow_solver::lattice::WallCollision;
+use flow_solver::validation::{dfg_2d1, dfg_2d2, dfg_2d3};
 
 const CLOSURES: [WallCollision; 2] = [WallCollision::Regularized, WallCollision::Rebuilt];
 

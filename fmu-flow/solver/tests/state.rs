@@ -1,9 +1,9 @@
 //! A lattice with a body saved with serde (postcard, as the FMU state will be) and restored
 //! steps on bit for bit.
 
-use fmu_flow::body::{Body, Shape};
-use fmu_flow::collision::Relaxation;
-use fmu_flow::lattice::{Cell, Lattice};
+use flow_solver::body::{Body, Shape};
+use flow_solver::collision::Relaxation;
+use flow_solver::lattice::{Cell, Lattice};
 
 fn channel_with_cylinder() -> Lattice {
     let (nx, ny) = (60, 24);

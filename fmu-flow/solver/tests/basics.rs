@@ -3,9 +3,9 @@
 //! off the half-way point), Taylor-Green vortex decay, mass conservation, and uniform
 //! acceleration under a body force.
 
-use fmu_flow::collision::Relaxation;
-use fmu_flow::lattice::{Lattice, WallCollision};
-use fmu_flow::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
+use flow_solver::collision::Relaxation;
+use flow_solver::lattice::{Lattice, WallCollision};
+use flow_solver::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
 
 #[test]
 fn couette_flow_is_linear_between_the_walls() {

@@ -1,8 +1,8 @@
 //! Free-slip walls: a uniform stream between them keeps its speed, where no-slip walls
 //! would brake it.
 
-use fmu_flow::collision::Relaxation;
-use fmu_flow::lattice::Lattice;
+use flow_solver::collision::Relaxation;
+use flow_solver::lattice::Lattice;
 
 /// Worst deviation from the initial stream (0.05, 0) after 2000 steps in a channel periodic
 /// in x, bounded at the top and bottom rows by slip (or no-slip) walls.
