@@ -5,7 +5,9 @@
 use std::time::Instant;
 
 use flow_solver::lattice::WallCollision;
-use flow_solver::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
+use flow_solver::validation::analytic::{
+    couette_error, cut_wall_poiseuille_error, poiseuille_error,
+};
 use flow_solver::validation::moving::{oscillating_cylinder, towed_and_fixed};
 use flow_solver::validation::refinement::{pulse_reflection, vortex_crossing};
 use flow_solver::validation::{

@@ -1,4 +1,5 @@
-//! The motion of the parts in the car's (or rig's) frame, from the FMU's inputs.
+//! The Flow FMU's kinematic inputs and their extrapolation through a communication step (the
+//! parts' poses from them: [`crate::simulation`]'s `pose`).
 //!
 //! The inputs hold at each communication point; inside the step the solver extrapolates them
 //! with their rates (`heave + heave_rate t`, `speed + accel t`, ...), so the parts move
@@ -6,8 +7,6 @@
 //! them, up to an error of second order in the step.
 
 use serde::{Deserialize, Serialize};
-
-use crate::geometry::{Part, PartKind};
 
 /// The Flow FMU's kinematic inputs (SI; ISO 8855 signs, pitch positive nose-down).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -53,80 +52,9 @@ impl Kinematics {
     }
 }
 
-/// Where a part is and how it moves, in the body frame (m, rad, m/s, rad/s; x forward,
-/// z up, angles nose-down positive), relative to the reference point's design position.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PartPose {
-    /// The pivot's position.
-    pub pivot: (f64, f64),
-    /// The part's rotation from its design orientation.
-    pub angle: f64,
-    /// The pivot's velocity.
-    pub velocity: (f64, f64),
-    /// The part's angular rate.
-    pub angular_rate: f64,
-}
-
-/// Turns `(x, z)` nose-down by `angle` (clockwise in the x-z plane seen with x right and z
-/// up).
-pub fn turn_nose_down((x, z): (f64, f64), angle: f64) -> (f64, f64) {
-    let (s, c) = angle.sin_cos();
-    (c * x + s * z, -s * x + c * z)
-}
-
-/// The pose of `part` for the kinematics `k`: the body heaves and pitches about the
-/// reference point; a wing also turns about its pivot by the wing angle.
-pub fn part_pose(part: &Part, k: &Kinematics) -> PartPose {
-    let arm = turn_nose_down(part.pivot, k.pitch);
-    // The velocity of a point at `arm` on a body pitching nose-down at rate w: w x r with
-    // the rotation vector along +y (ISO y points left): (w r_z, -w r_x).
-    let velocity = (k.pitch_rate * arm.1, k.heave_rate - k.pitch_rate * arm.0);
-    let (angle, angular_rate) = match part.kind {
-        PartKind::Body => (k.pitch, k.pitch_rate),
-        PartKind::Wing => (k.pitch + k.wing_angle, k.pitch_rate + k.wing_rate),
-    };
-    PartPose {
-        pivot: (arm.0, arm.1 + k.heave),
-        angle,
-        velocity,
-        angular_rate,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_nose_down_pitch_lowers_the_nose_and_moves_it_down() {
-        let nose = Part {
-            name: "nose".into(),
-            kind: PartKind::Body,
-            pivot: (2.0, 0.0),
-            outline: vec![],
-        };
-        let k = Kinematics {
-            pitch: 0.1,
-            pitch_rate: 0.5,
-            heave_rate: 0.0,
-            ..Default::default()
-        };
-        let pose = part_pose(&nose, &k);
-        assert!(pose.pivot.1 < 0.0, "the nose goes down: {pose:?}");
-        let rate = part_pose(&nose, &k.after(1e-6)).pivot;
-        let numeric = (
-            (rate.0 - pose.pivot.0) / 1e-6,
-            (rate.1 - pose.pivot.1) / 1e-6,
-        );
-        assert!(
-            (numeric.0 - pose.velocity.0).abs() < 1e-5,
-            "{numeric:?} {pose:?}"
-        );
-        assert!(
-            (numeric.1 - pose.velocity.1).abs() < 1e-5,
-            "{numeric:?} {pose:?}"
-        );
-    }
 
     #[test]
     fn a_car_that_stops_inside_a_step_stays_at_rest() {

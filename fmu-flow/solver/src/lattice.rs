@@ -62,7 +62,10 @@ use crate::links::{Link, LinkTable};
 use crate::sponge::Sponge;
 use crate::wall_function::Road;
 
+mod far_field;
 mod wall_rebuild;
+
+pub use far_field::FarField;
 
 /// Lattices with fewer cells than this step on one thread: waking the thread pool costs more
 /// than the rows' work (a finest refinement block around the wing takes a few thousand).

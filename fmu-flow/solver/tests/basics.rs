@@ -5,7 +5,9 @@
 
 use flow_solver::collision::Relaxation;
 use flow_solver::lattice::{Lattice, WallCollision};
-use flow_solver::validation::analytic::{couette_error, cut_wall_poiseuille_error, poiseuille_error};
+use flow_solver::validation::analytic::{
+    couette_error, cut_wall_poiseuille_error, poiseuille_error,
+};
 
 #[test]
 fn couette_flow_is_linear_between_the_walls() {
