@@ -96,7 +96,7 @@
       <Real unit="m" min="0" start="0.48"/>
     </ScalarVariable>
     <ScalarVariable name="refinement_levels" valueReference="0" description="Levels of the configuration's refined boxes used, each halving the grid spacing inside them (-1: the configuration's default; 0: a uniform grid at resolution)" causality="parameter" variability="fixed">
-      <Integer start="-1"/>
+      <Integer min="-1" max="6" start="-1"/>
     </ScalarVariable>
     <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)" causality="parameter" variability="fixed">
       <String start="beam"/>
@@ -111,7 +111,7 @@
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="speed" valueReference="100" description="Forward speed through still air" causality="input" variability="continuous">
-      <Real unit="m/s" start="4"/>
+      <Real unit="m/s" min="0" start="4"/>
     </ScalarVariable>
     <ScalarVariable name="accel" valueReference="101" description="Longitudinal acceleration (braking is negative)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>

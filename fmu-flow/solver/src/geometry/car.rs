@@ -116,25 +116,7 @@ impl CarDesign {
     /// Reads `geometry/car.json` and the outlines it names under `resources`.
     pub fn load(resources: &Path) -> Result<Self, GeometryError> {
         let directory = resources.join("geometry");
-        let metadata_file = directory.join("car.json");
-        let text = read(&metadata_file)?;
-        let metadata: Metadata = serde_json::from_str(&text).map_err(|e| GeometryError {
-            file: metadata_file.clone(),
-            reason: e.to_string(),
-        })?;
-        let positive = [
-            ("length", metadata.length),
-            ("drag_area_m2", metadata.drag_area_m2),
-            ("effective_width_m", metadata.effective_width_m),
-        ];
-        for (name, value) in positive {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(GeometryError {
-                    file: metadata_file,
-                    reason: format!("{name} = {value} must be positive"),
-                });
-            }
-        }
+        let metadata = load_metadata(&directory)?;
         Ok(Self {
             body: read_outline(&directory.join(&metadata.body))?,
             wing: read_outline(&directory.join(&metadata.wing))?,
@@ -223,6 +205,36 @@ fn read(file: &Path) -> Result<String, GeometryError> {
 }
 
 /// Reads an outline: header `x,z`, then one vertex per row (m).
+/// The car's default effective width (m) from `geometry/car.json` under `resources`, without
+/// reading the outlines: the span of a model that solves no flow.
+pub fn effective_width(resources: &Path) -> Result<f64, GeometryError> {
+    Ok(load_metadata(&resources.join("geometry"))?.effective_width_m)
+}
+
+/// Reads `car.json` in `directory` and checks its positive quantities.
+fn load_metadata(directory: &Path) -> Result<Metadata, GeometryError> {
+    let metadata_file = directory.join("car.json");
+    let text = read(&metadata_file)?;
+    let metadata: Metadata = serde_json::from_str(&text).map_err(|e| GeometryError {
+        file: metadata_file.clone(),
+        reason: e.to_string(),
+    })?;
+    let positive = [
+        ("length", metadata.length),
+        ("drag_area_m2", metadata.drag_area_m2),
+        ("effective_width_m", metadata.effective_width_m),
+    ];
+    for (name, value) in positive {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(GeometryError {
+                file: metadata_file,
+                reason: format!("{name} = {value} must be positive"),
+            });
+        }
+    }
+    Ok(metadata)
+}
+
 fn read_outline(file: &Path) -> Result<Vec<(f64, f64)>, GeometryError> {
     let text = read(file)?;
     let fail = |reason: String| GeometryError {

@@ -143,6 +143,16 @@ impl Configuration {
             Configuration::Car => Ok(car::CarDesign::load(resources)?.geometry(cg)),
         }
     }
+
+    /// The span (m) the configuration's 2D loads per metre are multiplied by by default, as
+    /// [`Geometry::span`] gives it, without building the geometry (the car's is read from
+    /// `resources`).
+    pub fn default_span(self, resources: &Path) -> Result<f64, car::GeometryError> {
+        match self {
+            Configuration::Beam => Ok(beam::LENGTH),
+            Configuration::Car => car::effective_width(resources),
+        }
+    }
 }
 
 impl fmt::Display for Configuration {
@@ -184,5 +194,20 @@ mod tests {
             error.to_string(),
             "configuration \"plane\" is not known (known: beam, car)"
         );
+    }
+
+    #[test]
+    fn the_default_span_is_the_geometrys_without_building_it() {
+        let resources = car::source_resources();
+        for configuration in [Configuration::Beam, Configuration::Car] {
+            let geometry = configuration.geometry(&resources, (-1.0, 0.5)).unwrap();
+            assert_eq!(
+                configuration.default_span(&resources).unwrap(),
+                geometry.span,
+                "{configuration}"
+            );
+        }
+        let missing = Configuration::Car.default_span(Path::new("/nonexistent"));
+        assert!(missing.unwrap_err().to_string().contains("car.json"));
     }
 }

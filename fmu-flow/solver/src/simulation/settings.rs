@@ -33,25 +33,38 @@ pub struct FlowSettings {
 }
 
 impl FlowSettings {
-    /// Air at sea level (1.225 kg/m^3, 1.5e-5 m^2/s) around `geometry` on a grid of
-    /// `resolution` m, with the Flow FMU's numerical defaults (Mach limit 0.1 on
-    /// `fastest_speed` m/s, Smagorinsky 0.1, steady inflow, the geometry's default refinement)
-    /// and loads over `span` m.
+    /// Air at sea level ([`SEA_LEVEL_DENSITY`], [`SEA_LEVEL_VISCOSITY`]) around `geometry` on
+    /// a grid of `resolution` m, with the Flow FMU's numerical defaults ([`DEFAULT_MACH_LIMIT`]
+    /// on `fastest_speed` m/s, [`DEFAULT_SMAGORINSKY`], steady inflow, the geometry's default
+    /// refinement) and loads over `span` m.
     pub fn in_air(geometry: Geometry, resolution: f64, span: f64, fastest_speed: f64) -> Self {
         Self {
             refinement_levels: geometry.default_refinement_levels,
             geometry,
             resolution,
-            density: 1.225,
-            viscosity: 1.5e-5,
+            density: SEA_LEVEL_DENSITY,
+            viscosity: SEA_LEVEL_VISCOSITY,
             span,
-            mach_limit: 0.1,
+            mach_limit: DEFAULT_MACH_LIMIT,
             fastest_speed,
-            smagorinsky: 0.1,
+            smagorinsky: DEFAULT_SMAGORINSKY,
             turbulence: (0.0, 0.1),
         }
     }
 }
+
+/// Air's density at sea level in the standard atmosphere (kg/m^3).
+pub const SEA_LEVEL_DENSITY: f64 = 1.225;
+
+/// Air's kinematic viscosity at sea level, rounded (m^2/s).
+pub const SEA_LEVEL_VISCOSITY: f64 = 1.5e-5;
+
+/// The lattice Mach number of the fastest free stream by default: the lattice's
+/// compressibility error, of order Mach^2, stays near 1 %.
+pub const DEFAULT_MACH_LIMIT: f64 = 0.1;
+
+/// The Smagorinsky constant of the subgrid model by default.
+pub const DEFAULT_SMAGORINSKY: f64 = 0.1;
 
 /// A settings value the solver cannot run with.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

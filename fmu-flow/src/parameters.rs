@@ -1,0 +1,151 @@
+//! The Flow FMU's parameters as the host sets them, and the start values the variable table
+//! declares and a new instance holds.
+
+use serde::{Deserialize, Serialize};
+
+use flow_solver::simulation::settings::{
+    DEFAULT_MACH_LIMIT, DEFAULT_SMAGORINSKY, SEA_LEVEL_DENSITY, SEA_LEVEL_VISCOSITY,
+};
+
+/// The parameters as the host sets them (SI units; 0 for a domain length means the
+/// configuration's default).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlowParameters {
+    /// The `configuration` name.
+    pub configuration: String,
+    /// The `model`: `cfd` (the flow solved) or `quasi-steady` (a coefficient map).
+    pub model: String,
+    /// Grid spacing of the base grid (m; 0: the configuration's default).
+    pub resolution: f64,
+    /// Levels of the configuration's refined boxes used (each halves the spacing; -1: the
+    /// configuration's default, 0: a uniform grid).
+    pub refinement_levels: i32,
+    /// Air density (kg/m^3).
+    pub density: f64,
+    /// Kinematic viscosity (m^2/s).
+    pub viscosity: f64,
+    /// Span the 2D loads are multiplied by (m; 0: the configuration's default, the beam's
+    /// length or the car's effective width).
+    pub span: f64,
+    /// Lattice Mach number of the fastest free stream.
+    pub mach_limit: f64,
+    /// The fastest free-stream speed of the run (m/s); 0 takes the initial `speed`.
+    pub max_speed: f64,
+    /// Smagorinsky constant.
+    pub smagorinsky: f64,
+    /// Domain length ahead of the reference point (m; 0: default).
+    pub domain_upstream: f64,
+    /// Domain length behind the reference point (m; 0: default).
+    pub domain_downstream: f64,
+    /// Domain height below the reference point (m; 0: default).
+    pub domain_below: f64,
+    /// Domain height above the reference point (m; 0: default).
+    pub domain_above: f64,
+    /// Flow time run at the initial inputs before the start (s).
+    pub warmup_time: f64,
+    /// Where flow-field pictures and VTK files go (empty: nowhere).
+    pub output_dir: String,
+    /// Where warmed-up flows are cached (empty: the user's cache directory; `off`: no
+    /// cache).
+    pub cache_dir: String,
+    /// Interval between flow-field outputs (s).
+    pub output_interval: f64,
+    /// Inflow turbulence intensity (rms velocity over the speed; 0: steady inflow).
+    pub turbulence_intensity: f64,
+    /// Integral length scale of the inflow turbulence (m).
+    pub turbulence_length: f64,
+    /// Car: distance of the centre of gravity behind the front axle (m), as the Vehicle FMU's
+    /// parameter of the same name.
+    pub cg_to_front_axle: f64,
+    /// Car: height of the centre of gravity above the road (m), as the Vehicle FMU's.
+    pub cg_height: f64,
+}
+
+/// The start values of the parameters and inputs: the variable table declares them, and a
+/// new instance holds them ([`FlowParameters::default`], [`start::kinematics`]).
+pub mod start {
+    use super::*;
+    use flow_solver::kinematics::Kinematics;
+
+    /// `configuration`: the study's square-beam rig.
+    pub const CONFIGURATION: &str = "beam";
+    /// `model`: the flow solved.
+    pub const MODEL: &str = "cfd";
+    /// `resolution` (m): the configuration's default.
+    pub const RESOLUTION: f64 = 0.0;
+    /// `refinement_levels`: the configuration's default.
+    pub const REFINEMENT_LEVELS: i32 = -1;
+    /// `density` (kg/m^3).
+    pub const DENSITY: f64 = SEA_LEVEL_DENSITY;
+    /// `viscosity` (m^2/s).
+    pub const VISCOSITY: f64 = SEA_LEVEL_VISCOSITY;
+    /// `span` (m): the configuration's default.
+    pub const SPAN: f64 = 0.0;
+    /// `mach_limit`.
+    pub const MACH_LIMIT: f64 = DEFAULT_MACH_LIMIT;
+    /// `max_speed` (m/s): the initial speed.
+    pub const MAX_SPEED: f64 = 0.0;
+    /// `smagorinsky`.
+    pub const SMAGORINSKY: f64 = DEFAULT_SMAGORINSKY;
+    /// `domain_upstream`, `domain_downstream`, `domain_below`, `domain_above` (m): the
+    /// configuration's defaults.
+    pub const DOMAIN: f64 = 0.0;
+    /// `warmup_time` (s).
+    pub const WARMUP_TIME: f64 = 0.0;
+    /// `output_interval` (s).
+    pub const OUTPUT_INTERVAL: f64 = 0.05;
+    /// `turbulence_intensity`: steady inflow.
+    pub const TURBULENCE_INTENSITY: f64 = 0.0;
+    /// `turbulence_length` (m): the study's tunnel.
+    pub const TURBULENCE_LENGTH: f64 = 0.05;
+    /// `cg_to_front_axle` (m): the Vehicle FMU's default, 0.44 of its 2.370 m wheelbase.
+    pub const CG_TO_FRONT_AXLE: f64 = 0.44 * 2.370;
+    /// `cg_height` (m): the Vehicle FMU's default.
+    pub const CG_HEIGHT: f64 = 0.48;
+    /// `speed` (m/s): the beam rig's tunnel speed.
+    pub const SPEED: f64 = 4.0;
+    /// `accel`, `heave`, `heave_rate`, `pitch`, `pitch_rate`, `wing_angle`, `wing_rate`: at
+    /// rest in the design pose, as [`Kinematics::default`] holds them.
+    pub const REST: f64 = 0.0;
+
+    /// The kinematic inputs at their start values: `speed` at [`SPEED`], everything else at
+    /// rest in the design pose.
+    pub fn kinematics() -> Kinematics {
+        Kinematics {
+            speed: SPEED,
+            ..Kinematics::default()
+        }
+    }
+}
+
+impl Default for FlowParameters {
+    fn default() -> Self {
+        Self {
+            configuration: start::CONFIGURATION.into(),
+            model: start::MODEL.into(),
+            resolution: start::RESOLUTION,
+            refinement_levels: start::REFINEMENT_LEVELS,
+            density: start::DENSITY,
+            viscosity: start::VISCOSITY,
+            span: start::SPAN,
+            mach_limit: start::MACH_LIMIT,
+            max_speed: start::MAX_SPEED,
+            smagorinsky: start::SMAGORINSKY,
+            domain_upstream: start::DOMAIN,
+            domain_downstream: start::DOMAIN,
+            domain_below: start::DOMAIN,
+            domain_above: start::DOMAIN,
+            warmup_time: start::WARMUP_TIME,
+            output_dir: String::new(),
+            cache_dir: String::new(),
+            output_interval: start::OUTPUT_INTERVAL,
+            turbulence_intensity: start::TURBULENCE_INTENSITY,
+            turbulence_length: start::TURBULENCE_LENGTH,
+            cg_to_front_axle: start::CG_TO_FRONT_AXLE,
+            cg_height: start::CG_HEIGHT,
+        }
+    }
+}
+
+/// The most refinement levels the `refinement_levels` parameter accepts.
+pub const MAX_REFINEMENT_LEVELS: i32 = 6;

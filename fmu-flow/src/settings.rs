@@ -1,0 +1,100 @@
+//! The solver's settings from the FMU's parameters: the configuration's geometry with the
+//! domain overrides, and the defaults that 0 or -1 select.
+
+use std::path::Path;
+
+use flow_solver::geometry::{self, Configuration};
+use flow_solver::kinematics::Kinematics;
+use flow_solver::simulation::FlowSettings;
+use fmi2::SlaveError;
+
+use crate::parameters::{FlowParameters, MAX_REFINEMENT_LEVELS};
+
+impl FlowParameters {
+    /// The configuration these parameters name.
+    pub fn configuration(&self) -> Result<Configuration, SlaveError> {
+        self.configuration
+            .parse()
+            .map_err(|e: geometry::UnknownConfiguration| SlaveError::new(e.to_string()))
+    }
+
+    /// The solver settings for the initial kinematics `k`, with the configuration's resource
+    /// files (the car's outlines) read from `resources`.
+    ///
+    /// The ranges the variable table declares are enforced when the host sets a value; this
+    /// checks what depends on several values or on the configuration.
+    pub fn settings(&self, k: &Kinematics, resources: &Path) -> Result<FlowSettings, SlaveError> {
+        let configuration = self.configuration()?;
+        for (name, value) in [
+            ("cg_to_front_axle", self.cg_to_front_axle),
+            ("cg_height", self.cg_height),
+        ] {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(SlaveError::new(format!(
+                    "{name} = {value} m is invalid: must be positive"
+                )));
+            }
+        }
+        let cg = (-self.cg_to_front_axle, self.cg_height);
+        let mut geometry = configuration
+            .geometry(resources, cg)
+            .map_err(|e| SlaveError::new(e.to_string()))?;
+        if geometry.domain.floor == geometry::Floor::Road
+            && self.domain_below != 0.0
+            && self.domain_below != self.cg_height
+        {
+            return Err(SlaveError::new(format!(
+                "domain_below = {} m is invalid for the {configuration} configuration: the road lies cg_height = {} m below the centre of gravity (leave domain_below at 0)",
+                self.domain_below, self.cg_height
+            )));
+        }
+        let domain = &mut geometry.domain;
+        let overrides = [
+            (&mut domain.upstream, self.domain_upstream),
+            (&mut domain.downstream, self.domain_downstream),
+            (&mut domain.below, self.domain_below),
+            (&mut domain.above, self.domain_above),
+        ];
+        for (length, given) in overrides {
+            if given != 0.0 {
+                *length = given;
+            }
+        }
+        let fastest_speed = if self.max_speed > 0.0 {
+            self.max_speed
+        } else {
+            k.speed
+        };
+        let span = if self.span == 0.0 {
+            geometry.span
+        } else {
+            self.span
+        };
+        let resolution = if self.resolution == 0.0 {
+            geometry.resolution
+        } else {
+            self.resolution
+        };
+        let refinement_levels = match self.refinement_levels {
+            -1 => geometry.default_refinement_levels,
+            levels @ 0..=MAX_REFINEMENT_LEVELS => levels as u32,
+            other => {
+                return Err(SlaveError::new(format!(
+                    "refinement_levels = {other} is invalid: must be -1 (the configuration's default) or 0 to {MAX_REFINEMENT_LEVELS}"
+                )));
+            }
+        };
+        Ok(FlowSettings {
+            geometry,
+            resolution,
+            refinement_levels,
+            density: self.density,
+            viscosity: self.viscosity,
+            span,
+            mach_limit: self.mach_limit,
+            fastest_speed,
+            smagorinsky: self.smagorinsky,
+            turbulence: (self.turbulence_intensity, self.turbulence_length),
+        })
+    }
+}
