@@ -6,12 +6,15 @@
 //! - [`Slave`], [`Variable`] and [`export_fmi2!`]: the export glue that turns a safe Rust
 //!   model into a standards-compliant Co-Simulation FMU, with the FMI state machine,
 //!   argument checks, logging, saved states and panic containment handled here;
-//! - [`generate`]: the modelDescription of a slave, built from its variable table.
+//! - [`generate`]: the modelDescription of a slave, built from its variable table;
+//! - [`conformance`]: the test every FMU crate runs that its variable table's start values
+//!   and ranges are the model's own.
 //!
 //! - `import` (feature `import`): loading an FMU's library and the host logger callback.
 //!
 //! All `unsafe` of the export side lives in [`export`]; models built on it have none.
 
+pub mod conformance;
 pub mod export;
 pub mod ffi;
 pub mod generate;

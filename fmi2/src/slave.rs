@@ -113,8 +113,10 @@ pub trait Slave: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The variable table: the single source of truth for the modelDescription.
     const VARIABLES: &'static [Variable<Self>];
 
-    /// Creates a slave. The glue then writes every start value through the table's setters,
-    /// so the values chosen here for variables with a start value do not matter.
+    /// Creates a slave in its default state. The glue then writes every start value through
+    /// the table's setters; the default state must already hold those values (read them
+    /// from the same constants), so writing them changes nothing.
+    /// [`crate::conformance::assert_conforms`] checks it.
     fn instantiate(context: &InstantiateContext) -> Result<Self, SlaveError>;
 
     /// Leaves initialization mode: parameters and inputs are final for time `start_time`

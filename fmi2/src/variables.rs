@@ -401,6 +401,14 @@ impl<S> Variable<S> {
         self
     }
 
+    /// Declares that a Real variable must be strictly greater than `bound` (a mass > 0 kg).
+    /// FMI's `min` is inclusive, so this declares `min` as the smallest `f64` above
+    /// `bound`: the values it admits are exactly those `> bound`, and a host reads the
+    /// limit the model enforces (`min = 0` would claim that 0 is allowed).
+    pub const fn greater_than(self, bound: f64) -> Self {
+        self.min(bound.next_up())
+    }
+
     /// Sets the largest allowed value of a Real variable.
     pub const fn max(mut self, max: f64) -> Self {
         match &mut self.value {

@@ -447,7 +447,7 @@ impl<S: Slave> Core<S> {
     /// Whether the environment may write this variable in the current state (FMI 2.0,
     /// section 4.2.4: before initialization anything with a start value; during it exact
     /// ones and inputs; between steps only inputs and tunable parameters).
-    fn check_settable(&self, variable: &Variable<S>) -> Result<(), CallError> {
+    pub(crate) fn check_settable(&self, variable: &Variable<S>) -> Result<(), CallError> {
         let initial = variable.effective_initial();
         let is_input = variable.causality == Causality::Input;
         let non_constant = variable.variability != Variability::Constant;

@@ -98,7 +98,8 @@ pub(crate) type LoggerFunction = unsafe extern "C-unwind" fn(
 
 /// Sends messages to the host's logger under this instance's name.
 pub struct Logger {
-    callback: LoggerFunction,
+    /// `None` for an instance driven from Rust without a host ([`Logger::detached`]).
+    callback: Option<LoggerFunction>,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: [bool; LogCategory::ALL.len()],
@@ -116,10 +117,22 @@ impl Logger {
         let mut enabled = [logging_on; LogCategory::ALL.len()];
         enabled[LogCategory::Calls.index()] = false;
         Self {
-            callback,
+            callback: Some(callback),
             environment,
             instance_name,
             enabled,
+        }
+    }
+
+    /// A logger without a host, for instances the crate drives from Rust
+    /// ([`crate::conformance`]): every message is dropped, and what a call refused comes
+    /// back in its result instead.
+    pub(crate) fn detached(instance_name: CString) -> Self {
+        Self {
+            callback: None,
+            environment: std::ptr::null_mut(),
+            instance_name,
+            enabled: [false; LogCategory::ALL.len()],
         }
     }
 
@@ -140,6 +153,9 @@ impl Logger {
 
     /// Logs a message with a status in a category, if that category is enabled.
     pub fn log(&self, status: fmi2Status, category: LogCategory, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
         if !self.enabled(category) {
             return;
         }
@@ -150,7 +166,7 @@ impl Logger {
         // SAFETY: the host gave us this callback; we pass the "%s" format with exactly one
         // NUL-terminated string argument, so a printf-style logger reads nothing else.
         unsafe {
-            (self.callback)(
+            callback(
                 self.environment,
                 self.instance_name.as_ptr(),
                 status,

@@ -3,7 +3,7 @@
 
 pub mod entry;
 mod fmu_state;
-mod instance;
+pub(crate) mod instance;
 mod logging;
 mod state_machine;
 
