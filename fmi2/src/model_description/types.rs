@@ -494,6 +494,29 @@ impl ScalarVariable {
     }
 }
 
+/// Writes a Real attribute as Rust writes the number (the shortest text that reads back
+/// as the same `f64`), in exponent form when the plain decimal would be longer than 24
+/// characters: `5e-324`, not `0.000…0005` with 323 zeros.
+fn real_attribute<S: serde::Serializer>(
+    value: &Option<f64>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    match value {
+        Some(value) => serializer.serialize_str(&real_text(*value)),
+        None => serializer.serialize_none(),
+    }
+}
+
+/// See [`real_attribute`].
+fn real_text(value: f64) -> String {
+    let plain = value.to_string();
+    if plain.len() > 24 {
+        format!("{value:e}")
+    } else {
+        plain
+    }
+}
+
 /// Attributes of a `Real` element.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RealAttributes {
@@ -511,16 +534,36 @@ pub struct RealAttributes {
     #[serde(rename = "@unit", default, skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,
     /// Smallest allowed value.
-    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@min",
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "real_attribute"
+    )]
     pub min: Option<f64>,
     /// Largest allowed value.
-    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@max",
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "real_attribute"
+    )]
     pub max: Option<f64>,
     /// Nominal magnitude, for scaling.
-    #[serde(rename = "@nominal", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@nominal",
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "real_attribute"
+    )]
     pub nominal: Option<f64>,
     /// Start value.
-    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@start",
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "real_attribute"
+    )]
     pub start: Option<f64>,
     /// Index of the state this variable is the derivative of (Model Exchange).
     #[serde(
@@ -667,5 +710,23 @@ impl ModelDescription {
             .iter()
             .position(|v| v.name == name)
             .map(|i| i as u32 + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::real_text;
+
+    #[test]
+    fn real_attributes_are_short_and_read_back_exactly() {
+        let tiny = 0.0_f64.next_up();
+        assert_eq!(real_text(tiny), "5e-324");
+        assert_eq!(real_text(1.0), "1");
+        assert_eq!(real_text(2.0e-4), "0.0002");
+        assert_eq!(real_text(0.8726646259971648), "0.8726646259971648");
+        for value in [tiny, f64::MAX, -f64::MIN_POSITIVE, 1.5e-5, 40.31] {
+            let read: f64 = real_text(value).parse().expect("a number");
+            assert_eq!(read.to_bits(), value.to_bits(), "{value:e}");
+        }
     }
 }
