@@ -36,7 +36,7 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.01"/>
   <ModelVariables>
     <ScalarVariable name="m" valueReference="0" description="Mass (must be &gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0" start="1"/>
+      <Real unit="kg" min="5e-324" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="k" valueReference="1" description="Spring stiffness" causality="parameter" variability="fixed">
       <Real unit="N/m" min="0" start="1"/>

@@ -65,6 +65,19 @@ pub struct OscillatorState {
 }
 
 impl OscillatorParameters {
+    /// The FMU's start values: 1 kg on a 1 N/m spring, undamped (1 rad/s).
+    pub const DEFAULT: Self = Self {
+        mass: 1.0,
+        stiffness: 1.0,
+        damping: 0.0,
+    };
+    /// The mass must be greater than this (kg): the FMU declares it as its `m`'s min.
+    pub const MASS_ABOVE: f64 = 0.0;
+    /// The smallest stiffness (N/m): 0 is a free mass. The FMU's `k` min.
+    pub const STIFFNESS_MIN: f64 = 0.0;
+    /// The smallest damping (N s/m): 0 is undamped. The FMU's `c` min.
+    pub const DAMPING_MIN: f64 = 0.0;
+
     /// Checks that the parameters describe a physical oscillator: mass (kg) finite and > 0,
     /// stiffness (N/m) finite and >= 0, damping (N s/m) finite and >= 0.
     ///
@@ -82,20 +95,26 @@ impl OscillatorParameters {
         if !m.is_finite() {
             return Err(format!("mass m = {m} kg must be finite"));
         }
-        if m <= 0.0 {
-            return Err(format!("mass m = {m} kg must be > 0"));
+        if m <= Self::MASS_ABOVE {
+            return Err(format!("mass m = {m} kg must be > {}", Self::MASS_ABOVE));
         }
         if !k.is_finite() {
             return Err(format!("stiffness k = {k} N/m must be finite"));
         }
-        if k < 0.0 {
-            return Err(format!("stiffness k = {k} N/m must be >= 0"));
+        if k < Self::STIFFNESS_MIN {
+            return Err(format!(
+                "stiffness k = {k} N/m must be >= {}",
+                Self::STIFFNESS_MIN
+            ));
         }
         if !c.is_finite() {
             return Err(format!("damping c = {c} N s/m must be finite"));
         }
-        if c < 0.0 {
-            return Err(format!("damping c = {c} N s/m must be >= 0"));
+        if c < Self::DAMPING_MIN {
+            return Err(format!(
+                "damping c = {c} N s/m must be >= {}",
+                Self::DAMPING_MIN
+            ));
         }
         Ok(())
     }

@@ -6,6 +6,8 @@
 //! Outputs `x`, `v`, `a` also provide their first and second time derivatives through
 //! `fmi2GetRealOutputDerivatives` (for the force held constant).
 
+#![forbid(unsafe_code)]
+
 pub mod dynamics;
 
 use fmi2::{
@@ -42,6 +44,28 @@ pub struct Oscillator {
 }
 
 impl Oscillator {
+    /// A fresh instance: [`OscillatorParameters::DEFAULT`], at rest at x0 = 0 m with no
+    /// force. The variable table's start values are read from it, so the state a host sees
+    /// before setting anything and the declared starts are one fact.
+    pub const DEFAULT: Self = {
+        let parameters = OscillatorParameters::DEFAULT;
+        let rest = OscillatorState {
+            position: 0.0,
+            velocity: 0.0,
+        };
+        Oscillator {
+            mass: parameters.mass,
+            stiffness: parameters.stiffness,
+            damping: parameters.damping,
+            x0: rest.position,
+            v0: rest.velocity,
+            force: 0.0,
+            position: rest.position,
+            velocity: rest.velocity,
+            propagator: None,
+        }
+    };
+
     fn parameters(&self) -> OscillatorParameters {
         OscillatorParameters {
             mass: self.mass,
@@ -87,6 +111,10 @@ mod vr {
 }
 
 type V = Variable<Oscillator>;
+type P = OscillatorParameters;
+
+/// Where the start values come from.
+const START: Oscillator = Oscillator::DEFAULT;
 
 impl Slave for Oscillator {
     const MODEL: ModelInfo = ModelInfo {
@@ -109,18 +137,18 @@ impl Slave for Oscillator {
         V::real_parameter("m", vr::M, |s| s.mass, |s, v| s.mass = v)
             .describe("Mass (must be > 0)")
             .unit("kg")
-            .min(0.0)
-            .start(1.0),
+            .greater_than(P::MASS_ABOVE)
+            .start(START.mass),
         V::real_parameter("k", vr::K, |s| s.stiffness, |s, v| s.stiffness = v)
             .describe("Spring stiffness")
             .unit("N/m")
-            .min(0.0)
-            .start(1.0),
+            .min(P::STIFFNESS_MIN)
+            .start(START.stiffness),
         V::real_parameter("c", vr::C, |s| s.damping, |s, v| s.damping = v)
             .describe("Viscous damping coefficient")
             .unit("N.s/m")
-            .min(0.0)
-            .start(0.0),
+            .min(P::DAMPING_MIN)
+            .start(START.damping),
         V::real_parameter(
             "x0",
             vr::X0,
@@ -132,7 +160,7 @@ impl Slave for Oscillator {
         )
         .describe("Initial position")
         .unit("m")
-        .start(0.0),
+        .start(START.x0),
         V::real_parameter(
             "v0",
             vr::V0,
@@ -144,11 +172,11 @@ impl Slave for Oscillator {
         )
         .describe("Initial velocity")
         .unit("m/s")
-        .start(0.0),
+        .start(START.v0),
         V::real_input("force", vr::FORCE, |s| s.force, |s, v| s.force = v)
             .describe("External force, held constant over each communication step")
             .unit("N")
-            .start(0.0),
+            .start(START.force),
         V::real_output("x", vr::X, |s| s.position)
             .describe("Position")
             .unit("m")
@@ -164,17 +192,7 @@ impl Slave for Oscillator {
     ];
 
     fn instantiate(_context: &InstantiateContext) -> Result<Self, SlaveError> {
-        Ok(Oscillator {
-            mass: 1.0,
-            stiffness: 1.0,
-            damping: 0.0,
-            x0: 0.0,
-            v0: 0.0,
-            force: 0.0,
-            position: 0.0,
-            velocity: 0.0,
-            propagator: None,
-        })
+        Ok(Oscillator::DEFAULT)
     }
 
     fn initialize(&mut self, _start_time: f64, _log: &Logger) -> Result<(), SlaveError> {

@@ -39,3 +39,9 @@ fn committed_model_description_parses_with_the_expected_interface() {
     assert!(cs.can_handle_variable_communication_step_size);
     assert!(!cs.provides_directional_derivative);
 }
+
+/// The start values and ranges the table declares are the model's own.
+#[test]
+fn variable_table_matches_the_model() {
+    fmi2::conformance::assert_conforms::<Oscillator>();
+}
