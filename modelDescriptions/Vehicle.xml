@@ -65,133 +65,133 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.005"/>
   <ModelVariables>
     <ScalarVariable name="sprung_mass" valueReference="0" description="Sprung mass with two occupants (study: 1300 kg)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="1300"/>
+      <Real unit="kg" min="5e-324" start="1300"/>
     </ScalarVariable>
     <ScalarVariable name="pitch_inertia" valueReference="1" description="Pitch moment of inertia of the sprung mass (study: 1200 kg m2)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="1200"/>
+      <Real unit="kg.m2" min="5e-324" start="1200"/>
     </ScalarVariable>
     <ScalarVariable name="wheelbase" valueReference="2" description="Wheelbase (CRX del Sol: 2.37 m)" causality="parameter" variability="fixed">
-      <Real unit="m" start="2.37"/>
+      <Real unit="m" min="5e-324" start="2.37"/>
     </ScalarVariable>
     <ScalarVariable name="cg_to_front_axle" valueReference="3" description="Distance from the front axle back to the sprung CG (0.44 L: 56 % front)" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.0428"/>
+      <Real unit="m" min="5e-324" start="1.0428"/>
     </ScalarVariable>
     <ScalarVariable name="cg_height" valueReference="4" description="Height of the sprung CG above the road at design position" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.48"/>
+      <Real unit="m" min="5e-324" start="0.48"/>
     </ScalarVariable>
     <ScalarVariable name="unsprung_mass_front" valueReference="5" description="Unsprung mass of the front axle, both corners" causality="parameter" variability="fixed">
-      <Real unit="kg" start="70"/>
+      <Real unit="kg" min="5e-324" start="70"/>
     </ScalarVariable>
     <ScalarVariable name="unsprung_mass_rear" valueReference="6" description="Unsprung mass of the rear axle, both corners" causality="parameter" variability="fixed">
-      <Real unit="kg" start="60"/>
+      <Real unit="kg" min="5e-324" start="60"/>
     </ScalarVariable>
     <ScalarVariable name="wheel_inertia" valueReference="7" description="Spin inertia of one wheel with tyre and brake disc" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.9"/>
+      <Real unit="kg.m2" min="5e-324" start="0.9"/>
     </ScalarVariable>
     <ScalarVariable name="spring_rate_front" valueReference="8" description="Suspension wheel rate per front corner (study: 61 N/mm)" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="61000"/>
+      <Real unit="N/m" min="5e-324" start="61000"/>
     </ScalarVariable>
     <ScalarVariable name="spring_rate_rear" valueReference="9" description="Suspension wheel rate per rear corner (study: 44 N/mm)" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="44000"/>
+      <Real unit="N/m" min="5e-324" start="44000"/>
     </ScalarVariable>
     <ScalarVariable name="damper_front_knee" valueReference="10" description="Front damper: speed where low-speed damping ends" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.1"/>
+      <Real unit="m/s" min="5e-324" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="damper_front_bump_low" valueReference="11" description="Front damper per corner: low-speed bump damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="2500"/>
+      <Real unit="N.s/m" min="0" start="2500"/>
     </ScalarVariable>
     <ScalarVariable name="damper_front_bump_high" valueReference="12" description="Front damper per corner: high-speed bump damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="1000"/>
+      <Real unit="N.s/m" min="0" start="1000"/>
     </ScalarVariable>
     <ScalarVariable name="damper_front_rebound_low" valueReference="13" description="Front damper per corner: low-speed rebound damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="5000"/>
+      <Real unit="N.s/m" min="0" start="5000"/>
     </ScalarVariable>
     <ScalarVariable name="damper_front_rebound_high" valueReference="14" description="Front damper per corner: high-speed rebound damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="2000"/>
+      <Real unit="N.s/m" min="0" start="2000"/>
     </ScalarVariable>
     <ScalarVariable name="damper_rear_knee" valueReference="15" description="Rear damper: speed where low-speed damping ends" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.1"/>
+      <Real unit="m/s" min="5e-324" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="damper_rear_bump_low" valueReference="16" description="Rear damper per corner: low-speed bump damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="1900"/>
+      <Real unit="N.s/m" min="0" start="1900"/>
     </ScalarVariable>
     <ScalarVariable name="damper_rear_bump_high" valueReference="17" description="Rear damper per corner: high-speed bump damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="760"/>
+      <Real unit="N.s/m" min="0" start="760"/>
     </ScalarVariable>
     <ScalarVariable name="damper_rear_rebound_low" valueReference="18" description="Rear damper per corner: low-speed rebound damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="3800"/>
+      <Real unit="N.s/m" min="0" start="3800"/>
     </ScalarVariable>
     <ScalarVariable name="damper_rear_rebound_high" valueReference="19" description="Rear damper per corner: high-speed rebound damping" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="1520"/>
+      <Real unit="N.s/m" min="0" start="1520"/>
     </ScalarVariable>
     <ScalarVariable name="bump_stop_clearance" valueReference="20" description="Suspension travel from design before the bump stops engage" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.07"/>
+      <Real unit="m" min="5e-324" start="0.07"/>
     </ScalarVariable>
     <ScalarVariable name="bump_stop_rate" valueReference="21" description="Bump-stop rate per corner once engaged" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="500000"/>
+      <Real unit="N/m" min="0" start="500000"/>
     </ScalarVariable>
     <ScalarVariable name="tyre_free_radius" valueReference="22" description="Tyre free radius (study: 261 mm)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.261"/>
+      <Real unit="m" min="5e-324" start="0.261"/>
     </ScalarVariable>
     <ScalarVariable name="tyre_vertical_stiffness" valueReference="23" description="Tyre vertical stiffness per tyre (study: 310 N/mm)" causality="parameter" variability="fixed">
-      <Real unit="N/m" start="310000"/>
+      <Real unit="N/m" min="5e-324" start="310000"/>
     </ScalarVariable>
     <ScalarVariable name="tyre_vertical_damping" valueReference="24" description="Tyre vertical damping per tyre (study: 3.1 N s/mm)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" start="3100"/>
+      <Real unit="N.s/m" min="0" start="3100"/>
     </ScalarVariable>
     <ScalarVariable name="road_friction" valueReference="25" description="Road friction: scales the tyre's own peak friction as in Adams road files (study: 0.71)" causality="parameter" variability="fixed">
-      <Real start="0.71"/>
+      <Real min="5e-324" start="0.71"/>
     </ScalarVariable>
     <ScalarVariable name="mf_B" valueReference="26" description="Magic Formula stiffness factor B of the tyre on a nominal road" causality="parameter" variability="fixed">
-      <Real start="10"/>
+      <Real min="5e-324" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="mf_C" valueReference="27" description="Magic Formula shape factor C" causality="parameter" variability="fixed">
-      <Real start="1.65"/>
+      <Real min="5e-324" start="1.65"/>
     </ScalarVariable>
     <ScalarVariable name="mf_D" valueReference="28" description="Magic Formula peak factor D: the tyre's own peak friction on a nominal road" causality="parameter" variability="fixed">
-      <Real start="1.225"/>
+      <Real min="5e-324" start="1.225"/>
     </ScalarVariable>
     <ScalarVariable name="mf_E" valueReference="29" description="Magic Formula curvature factor E" causality="parameter" variability="fixed">
       <Real start="0.97"/>
     </ScalarVariable>
     <ScalarVariable name="rolling_resistance" valueReference="30" description="Rolling resistance coefficient" causality="parameter" variability="fixed">
-      <Real start="0.012"/>
+      <Real min="0" start="0.012"/>
     </ScalarVariable>
     <ScalarVariable name="tyre_low_speed" valueReference="31" description="Speed below which the slip definition uses this speed as its denominator" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="1"/>
+      <Real unit="m/s" min="5e-324" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="brake_torque_front" valueReference="32" description="Full brake torque of the front axle" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="3000"/>
+      <Real unit="N.m" min="0" start="3000"/>
     </ScalarVariable>
     <ScalarVariable name="brake_torque_rear" valueReference="33" description="Full brake torque of the rear axle" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="1500"/>
+      <Real unit="N.m" min="0" start="1500"/>
     </ScalarVariable>
     <ScalarVariable name="brake_start" valueReference="34" description="Time of the braking decision" causality="parameter" variability="fixed">
       <Real unit="s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="brake_ramp_time" valueReference="35" description="Time for the brake torque to rise from zero to full (study: 0.5 s)" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.5"/>
+      <Real unit="s" min="0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="abs_gain" valueReference="36" description="ABS: brake torque correction per unit slip error" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="20000"/>
+      <Real unit="N.m" min="0" start="20000"/>
     </ScalarVariable>
     <ScalarVariable name="wing_max_angle" valueReference="37" description="Air-brake wing angle (study: 50 degrees)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.8726646259971648"/>
+      <Real unit="rad" min="0" start="0.8726646259971648"/>
     </ScalarVariable>
     <ScalarVariable name="wing_rotation_rate" valueReference="38" description="Wing rotation rate when moving (study: 5.82 rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="5.82"/>
+      <Real unit="rad/s" min="0" start="5.82"/>
     </ScalarVariable>
     <ScalarVariable name="v0" valueReference="39" description="Initial cruising speed (study: 40.31 m/s)" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="40.31"/>
+      <Real unit="m/s" min="0" start="40.31"/>
     </ScalarVariable>
     <ScalarVariable name="friction_speed_decay" valueReference="42" description="Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)" causality="parameter" variability="fixed">
-      <Real start="0.13"/>
+      <Real min="0" start="0.13"/>
     </ScalarVariable>
     <ScalarVariable name="stop_speed" valueReference="40" description="Speed below which the car counts as stopped and the run ends" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.01"/>
+      <Real unit="m/s" min="5e-324" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="substep" valueReference="41" description="Internal integration substep" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.0002"/>
+      <Real unit="s" min="5e-324" max="0.01" start="0.0002"/>
     </ScalarVariable>
     <ScalarVariable name="brake_mode" valueReference="0" description="How the brakes are applied" causality="parameter" variability="fixed">
       <Enumeration declaredType="BrakeMode" start="1"/>

@@ -7,6 +7,8 @@
 //! [`brakes`], [`model`] (equations of motion), [`integrator`] (substeps, standstill), and
 //! this file: the FMI variables and the `Slave`.
 
+#![forbid(unsafe_code)]
+
 pub mod brakes;
 pub mod integrator;
 pub mod model;
@@ -22,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use integrator::{Advance, Simulation};
 use model::AeroLoads;
-use params::{BrakeMode, VehicleParameters, WingMode};
+use params::{BrakeMode, VehicleParameters, WingMode, limits};
 
 /// The Vehicle slave: parameters, the held aerodynamic inputs and the running simulation.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -52,7 +54,91 @@ impl Vehicle {
     }
 }
 
+/// Value references, named once here and used by the table. Each getter family (Real,
+/// Integer for the enumerations, Boolean) numbers its own: parameters from 0, the Real
+/// inputs from 100 and the Real outputs from 200.
+mod vr {
+    // Real.
+    pub const SPRUNG_MASS: u32 = 0;
+    pub const PITCH_INERTIA: u32 = 1;
+    pub const WHEELBASE: u32 = 2;
+    pub const CG_TO_FRONT_AXLE: u32 = 3;
+    pub const CG_HEIGHT: u32 = 4;
+    pub const UNSPRUNG_MASS_FRONT: u32 = 5;
+    pub const UNSPRUNG_MASS_REAR: u32 = 6;
+    pub const WHEEL_INERTIA: u32 = 7;
+    pub const SPRING_RATE_FRONT: u32 = 8;
+    pub const SPRING_RATE_REAR: u32 = 9;
+    pub const DAMPER_FRONT_KNEE: u32 = 10;
+    pub const DAMPER_FRONT_BUMP_LOW: u32 = 11;
+    pub const DAMPER_FRONT_BUMP_HIGH: u32 = 12;
+    pub const DAMPER_FRONT_REBOUND_LOW: u32 = 13;
+    pub const DAMPER_FRONT_REBOUND_HIGH: u32 = 14;
+    pub const DAMPER_REAR_KNEE: u32 = 15;
+    pub const DAMPER_REAR_BUMP_LOW: u32 = 16;
+    pub const DAMPER_REAR_BUMP_HIGH: u32 = 17;
+    pub const DAMPER_REAR_REBOUND_LOW: u32 = 18;
+    pub const DAMPER_REAR_REBOUND_HIGH: u32 = 19;
+    pub const BUMP_STOP_CLEARANCE: u32 = 20;
+    pub const BUMP_STOP_RATE: u32 = 21;
+    pub const TYRE_FREE_RADIUS: u32 = 22;
+    pub const TYRE_VERTICAL_STIFFNESS: u32 = 23;
+    pub const TYRE_VERTICAL_DAMPING: u32 = 24;
+    pub const ROAD_FRICTION: u32 = 25;
+    pub const MF_B: u32 = 26;
+    pub const MF_C: u32 = 27;
+    pub const MF_D: u32 = 28;
+    pub const MF_E: u32 = 29;
+    pub const ROLLING_RESISTANCE: u32 = 30;
+    pub const TYRE_LOW_SPEED: u32 = 31;
+    pub const BRAKE_TORQUE_FRONT: u32 = 32;
+    pub const BRAKE_TORQUE_REAR: u32 = 33;
+    pub const BRAKE_START: u32 = 34;
+    pub const BRAKE_RAMP_TIME: u32 = 35;
+    pub const ABS_GAIN: u32 = 36;
+    pub const WING_MAX_ANGLE: u32 = 37;
+    pub const WING_ROTATION_RATE: u32 = 38;
+    pub const V0: u32 = 39;
+    pub const STOP_SPEED: u32 = 40;
+    pub const SUBSTEP: u32 = 41;
+    pub const FRICTION_SPEED_DECAY: u32 = 42;
+    pub const AERO_FX: u32 = 100;
+    pub const AERO_FZ: u32 = 101;
+    pub const AERO_MY: u32 = 102;
+    pub const X: u32 = 200;
+    pub const VX: u32 = 201;
+    pub const AX: u32 = 202;
+    pub const HEAVE: u32 = 203;
+    pub const HEAVE_RATE: u32 = 204;
+    pub const PITCH: u32 = 205;
+    pub const PITCH_RATE: u32 = 206;
+    pub const WING_ANGLE: u32 = 207;
+    pub const WING_RATE: u32 = 208;
+    pub const OMEGA_FRONT: u32 = 209;
+    pub const OMEGA_REAR: u32 = 210;
+    pub const SLIP_FRONT: u32 = 211;
+    pub const SLIP_REAR: u32 = 212;
+    pub const FZ_FRONT: u32 = 213;
+    pub const FZ_REAR: u32 = 214;
+    pub const LOAD_RATIO: u32 = 215;
+    pub const FX_FRONT: u32 = 216;
+    pub const FX_REAR: u32 = 217;
+    pub const BRAKE_FRONT: u32 = 218;
+    pub const BRAKE_REAR: u32 = 219;
+    pub const DISTANCE: u32 = 220;
+    // Integer.
+    pub const BRAKE_MODE: u32 = 0;
+    pub const WING_MODE: u32 = 1;
+    // Boolean.
+    pub const STOPPED: u32 = 0;
+}
+
 type V = Variable<Vehicle>;
+
+/// Where the parameters' start values come from.
+const D: VehicleParameters = VehicleParameters::DEFAULT;
+/// Where the aerodynamic inputs' start values come from.
+const A: AeroLoads = AeroLoads::NONE;
 
 fn brake_mode_value(mode: BrakeMode) -> i32 {
     mode as i32
@@ -83,12 +169,12 @@ impl Slave for Vehicle {
                 items: &[
                     (
                         "lock",
-                        1,
+                        BrakeMode::Lock as i32,
                         "The study's simplified ABS: torque ramps past the tyre peak into lock",
                     ),
                     (
                         "abs",
-                        2,
+                        BrakeMode::Abs as i32,
                         "Slip-target controller holding each axle at its Magic Formula peak",
                     ),
                 ],
@@ -97,10 +183,14 @@ impl Slave for Vehicle {
                 name: "WingMode",
                 description: "What the rear wing does at the braking decision",
                 items: &[
-                    ("stationary", 1, "Scenario A: the wing stays at 0"),
+                    (
+                        "stationary",
+                        WingMode::Stationary as i32,
+                        "Scenario A: the wing stays at 0",
+                    ),
                     (
                         "moving",
-                        2,
+                        WingMode::Moving as i32,
                         "Scenario B: the wing swings to its air-brake angle",
                     ),
                 ],
@@ -109,247 +199,281 @@ impl Slave for Vehicle {
     };
 
     const VARIABLES: &'static [V] = &[
-        V::real_parameter("sprung_mass", 0, |s| s.params.sprung_mass, |s, v| s.params.sprung_mass = v)
+        V::real_parameter("sprung_mass", vr::SPRUNG_MASS, |s| s.params.sprung_mass, |s, v| s.params.sprung_mass = v)
             .describe("Sprung mass with two occupants (study: 1300 kg)")
             .unit("kg")
-            .start(1300.0),
-        V::real_parameter("pitch_inertia", 1, |s| s.params.pitch_inertia, |s, v| s.params.pitch_inertia = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.sprung_mass),
+        V::real_parameter("pitch_inertia", vr::PITCH_INERTIA, |s| s.params.pitch_inertia, |s, v| s.params.pitch_inertia = v)
             .describe("Pitch moment of inertia of the sprung mass (study: 1200 kg m2)")
             .unit("kg.m2")
-            .start(1200.0),
-        V::real_parameter("wheelbase", 2, |s| s.params.wheelbase, |s, v| s.params.wheelbase = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.pitch_inertia),
+        V::real_parameter("wheelbase", vr::WHEELBASE, |s| s.params.wheelbase, |s, v| s.params.wheelbase = v)
             .describe("Wheelbase (CRX del Sol: 2.37 m)")
             .unit("m")
-            .start(2.37),
-        V::real_parameter("cg_to_front_axle", 3, |s| s.params.cg_to_front_axle, |s, v| s.params.cg_to_front_axle = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.wheelbase),
+        V::real_parameter("cg_to_front_axle", vr::CG_TO_FRONT_AXLE, |s| s.params.cg_to_front_axle, |s, v| s.params.cg_to_front_axle = v)
             .describe("Distance from the front axle back to the sprung CG (0.44 L: 56 % front)")
             .unit("m")
-            .start(0.44 * 2.37),
-        V::real_parameter("cg_height", 4, |s| s.params.cg_height, |s, v| s.params.cg_height = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.cg_to_front_axle),
+        V::real_parameter("cg_height", vr::CG_HEIGHT, |s| s.params.cg_height, |s, v| s.params.cg_height = v)
             .describe("Height of the sprung CG above the road at design position")
             .unit("m")
-            .start(0.48),
-        V::real_parameter("unsprung_mass_front", 5, |s| s.params.unsprung_mass_front, |s, v| s.params.unsprung_mass_front = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.cg_height),
+        V::real_parameter("unsprung_mass_front", vr::UNSPRUNG_MASS_FRONT, |s| s.params.unsprung_mass_front, |s, v| s.params.unsprung_mass_front = v)
             .describe("Unsprung mass of the front axle, both corners")
             .unit("kg")
-            .start(70.0),
-        V::real_parameter("unsprung_mass_rear", 6, |s| s.params.unsprung_mass_rear, |s, v| s.params.unsprung_mass_rear = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.unsprung_mass_front),
+        V::real_parameter("unsprung_mass_rear", vr::UNSPRUNG_MASS_REAR, |s| s.params.unsprung_mass_rear, |s, v| s.params.unsprung_mass_rear = v)
             .describe("Unsprung mass of the rear axle, both corners")
             .unit("kg")
-            .start(60.0),
-        V::real_parameter("wheel_inertia", 7, |s| s.params.wheel_inertia, |s, v| s.params.wheel_inertia = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.unsprung_mass_rear),
+        V::real_parameter("wheel_inertia", vr::WHEEL_INERTIA, |s| s.params.wheel_inertia, |s, v| s.params.wheel_inertia = v)
             .describe("Spin inertia of one wheel with tyre and brake disc")
             .unit("kg.m2")
-            .start(0.9),
-        V::real_parameter("spring_rate_front", 8, |s| s.params.spring_rate_front, |s, v| s.params.spring_rate_front = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.wheel_inertia),
+        V::real_parameter("spring_rate_front", vr::SPRING_RATE_FRONT, |s| s.params.spring_rate_front, |s, v| s.params.spring_rate_front = v)
             .describe("Suspension wheel rate per front corner (study: 61 N/mm)")
             .unit("N/m")
-            .start(61.0e3),
-        V::real_parameter("spring_rate_rear", 9, |s| s.params.spring_rate_rear, |s, v| s.params.spring_rate_rear = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.spring_rate_front),
+        V::real_parameter("spring_rate_rear", vr::SPRING_RATE_REAR, |s| s.params.spring_rate_rear, |s, v| s.params.spring_rate_rear = v)
             .describe("Suspension wheel rate per rear corner (study: 44 N/mm)")
             .unit("N/m")
-            .start(44.0e3),
-        V::real_parameter("damper_front_knee", 10, |s| s.params.damper_front.knee, |s, v| s.params.damper_front.knee = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.spring_rate_rear),
+        V::real_parameter("damper_front_knee", vr::DAMPER_FRONT_KNEE, |s| s.params.damper_front.knee, |s, v| s.params.damper_front.knee = v)
             .describe("Front damper: speed where low-speed damping ends")
             .unit("m/s")
-            .start(0.1),
-        V::real_parameter("damper_front_bump_low", 11, |s| s.params.damper_front.bump_low, |s, v| s.params.damper_front.bump_low = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.damper_front.knee),
+        V::real_parameter("damper_front_bump_low", vr::DAMPER_FRONT_BUMP_LOW, |s| s.params.damper_front.bump_low, |s, v| s.params.damper_front.bump_low = v)
             .describe("Front damper per corner: low-speed bump damping")
             .unit("N.s/m")
-            .start(2500.0),
-        V::real_parameter("damper_front_bump_high", 12, |s| s.params.damper_front.bump_high, |s, v| s.params.damper_front.bump_high = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_front.bump_low),
+        V::real_parameter("damper_front_bump_high", vr::DAMPER_FRONT_BUMP_HIGH, |s| s.params.damper_front.bump_high, |s, v| s.params.damper_front.bump_high = v)
             .describe("Front damper per corner: high-speed bump damping")
             .unit("N.s/m")
-            .start(1000.0),
-        V::real_parameter("damper_front_rebound_low", 13, |s| s.params.damper_front.rebound_low, |s, v| s.params.damper_front.rebound_low = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_front.bump_high),
+        V::real_parameter("damper_front_rebound_low", vr::DAMPER_FRONT_REBOUND_LOW, |s| s.params.damper_front.rebound_low, |s, v| s.params.damper_front.rebound_low = v)
             .describe("Front damper per corner: low-speed rebound damping")
             .unit("N.s/m")
-            .start(5000.0),
-        V::real_parameter("damper_front_rebound_high", 14, |s| s.params.damper_front.rebound_high, |s, v| s.params.damper_front.rebound_high = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_front.rebound_low),
+        V::real_parameter("damper_front_rebound_high", vr::DAMPER_FRONT_REBOUND_HIGH, |s| s.params.damper_front.rebound_high, |s, v| s.params.damper_front.rebound_high = v)
             .describe("Front damper per corner: high-speed rebound damping")
             .unit("N.s/m")
-            .start(2000.0),
-        V::real_parameter("damper_rear_knee", 15, |s| s.params.damper_rear.knee, |s, v| s.params.damper_rear.knee = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_front.rebound_high),
+        V::real_parameter("damper_rear_knee", vr::DAMPER_REAR_KNEE, |s| s.params.damper_rear.knee, |s, v| s.params.damper_rear.knee = v)
             .describe("Rear damper: speed where low-speed damping ends")
             .unit("m/s")
-            .start(0.1),
-        V::real_parameter("damper_rear_bump_low", 16, |s| s.params.damper_rear.bump_low, |s, v| s.params.damper_rear.bump_low = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.damper_rear.knee),
+        V::real_parameter("damper_rear_bump_low", vr::DAMPER_REAR_BUMP_LOW, |s| s.params.damper_rear.bump_low, |s, v| s.params.damper_rear.bump_low = v)
             .describe("Rear damper per corner: low-speed bump damping")
             .unit("N.s/m")
-            .start(1900.0),
-        V::real_parameter("damper_rear_bump_high", 17, |s| s.params.damper_rear.bump_high, |s, v| s.params.damper_rear.bump_high = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_rear.bump_low),
+        V::real_parameter("damper_rear_bump_high", vr::DAMPER_REAR_BUMP_HIGH, |s| s.params.damper_rear.bump_high, |s, v| s.params.damper_rear.bump_high = v)
             .describe("Rear damper per corner: high-speed bump damping")
             .unit("N.s/m")
-            .start(760.0),
-        V::real_parameter("damper_rear_rebound_low", 18, |s| s.params.damper_rear.rebound_low, |s, v| s.params.damper_rear.rebound_low = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_rear.bump_high),
+        V::real_parameter("damper_rear_rebound_low", vr::DAMPER_REAR_REBOUND_LOW, |s| s.params.damper_rear.rebound_low, |s, v| s.params.damper_rear.rebound_low = v)
             .describe("Rear damper per corner: low-speed rebound damping")
             .unit("N.s/m")
-            .start(3800.0),
-        V::real_parameter("damper_rear_rebound_high", 19, |s| s.params.damper_rear.rebound_high, |s, v| s.params.damper_rear.rebound_high = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_rear.rebound_low),
+        V::real_parameter("damper_rear_rebound_high", vr::DAMPER_REAR_REBOUND_HIGH, |s| s.params.damper_rear.rebound_high, |s, v| s.params.damper_rear.rebound_high = v)
             .describe("Rear damper per corner: high-speed rebound damping")
             .unit("N.s/m")
-            .start(1520.0),
-        V::real_parameter("bump_stop_clearance", 20, |s| s.params.bump_stop_clearance, |s, v| s.params.bump_stop_clearance = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.damper_rear.rebound_high),
+        V::real_parameter("bump_stop_clearance", vr::BUMP_STOP_CLEARANCE, |s| s.params.bump_stop_clearance, |s, v| s.params.bump_stop_clearance = v)
             .describe("Suspension travel from design before the bump stops engage")
             .unit("m")
-            .start(0.07),
-        V::real_parameter("bump_stop_rate", 21, |s| s.params.bump_stop_rate, |s, v| s.params.bump_stop_rate = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.bump_stop_clearance),
+        V::real_parameter("bump_stop_rate", vr::BUMP_STOP_RATE, |s| s.params.bump_stop_rate, |s, v| s.params.bump_stop_rate = v)
             .describe("Bump-stop rate per corner once engaged")
             .unit("N/m")
-            .start(500.0e3),
-        V::real_parameter("tyre_free_radius", 22, |s| s.params.tyre.free_radius, |s, v| s.params.tyre.free_radius = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.bump_stop_rate),
+        V::real_parameter("tyre_free_radius", vr::TYRE_FREE_RADIUS, |s| s.params.tyre.free_radius, |s, v| s.params.tyre.free_radius = v)
             .describe("Tyre free radius (study: 261 mm)")
             .unit("m")
-            .start(0.261),
-        V::real_parameter("tyre_vertical_stiffness", 23, |s| s.params.tyre.vertical_stiffness, |s, v| s.params.tyre.vertical_stiffness = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.free_radius),
+        V::real_parameter("tyre_vertical_stiffness", vr::TYRE_VERTICAL_STIFFNESS, |s| s.params.tyre.vertical_stiffness, |s, v| s.params.tyre.vertical_stiffness = v)
             .describe("Tyre vertical stiffness per tyre (study: 310 N/mm)")
             .unit("N/m")
-            .start(310.0e3),
-        V::real_parameter("tyre_vertical_damping", 24, |s| s.params.tyre.vertical_damping, |s, v| s.params.tyre.vertical_damping = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.vertical_stiffness),
+        V::real_parameter("tyre_vertical_damping", vr::TYRE_VERTICAL_DAMPING, |s| s.params.tyre.vertical_damping, |s, v| s.params.tyre.vertical_damping = v)
             .describe("Tyre vertical damping per tyre (study: 3.1 N s/mm)")
             .unit("N.s/m")
-            .start(3100.0),
-        V::real_parameter("road_friction", 25, |s| s.params.tyre.road_friction_scale, |s, v| s.params.tyre.road_friction_scale = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.tyre.vertical_damping),
+        V::real_parameter("road_friction", vr::ROAD_FRICTION, |s| s.params.tyre.road_friction_scale, |s, v| s.params.tyre.road_friction_scale = v)
             .describe("Road friction: scales the tyre's own peak friction as in Adams road files (study: 0.71)")
-            .start(0.71),
-        V::real_parameter("mf_B", 26, |s| s.params.tyre.magic_formula.b, |s, v| s.params.tyre.magic_formula.b = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.road_friction_scale),
+        V::real_parameter("mf_B", vr::MF_B, |s| s.params.tyre.magic_formula.b, |s, v| s.params.tyre.magic_formula.b = v)
             .describe("Magic Formula stiffness factor B of the tyre on a nominal road")
-            .start(10.0),
-        V::real_parameter("mf_C", 27, |s| s.params.tyre.magic_formula.c, |s, v| s.params.tyre.magic_formula.c = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.magic_formula.b),
+        V::real_parameter("mf_C", vr::MF_C, |s| s.params.tyre.magic_formula.c, |s, v| s.params.tyre.magic_formula.c = v)
             .describe("Magic Formula shape factor C")
-            .start(1.65),
-        V::real_parameter("mf_D", 28, |s| s.params.tyre.magic_formula.d, |s, v| s.params.tyre.magic_formula.d = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.magic_formula.c),
+        V::real_parameter("mf_D", vr::MF_D, |s| s.params.tyre.magic_formula.d, |s, v| s.params.tyre.magic_formula.d = v)
             .describe("Magic Formula peak factor D: the tyre's own peak friction on a nominal road")
-            .start(1.225),
-        V::real_parameter("mf_E", 29, |s| s.params.tyre.magic_formula.e, |s, v| s.params.tyre.magic_formula.e = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.magic_formula.d),
+        V::real_parameter("mf_E", vr::MF_E, |s| s.params.tyre.magic_formula.e, |s, v| s.params.tyre.magic_formula.e = v)
             .describe("Magic Formula curvature factor E")
-            .start(0.97),
-        V::real_parameter("rolling_resistance", 30, |s| s.params.tyre.rolling_resistance, |s, v| s.params.tyre.rolling_resistance = v)
+            .start(D.tyre.magic_formula.e),
+        V::real_parameter("rolling_resistance", vr::ROLLING_RESISTANCE, |s| s.params.tyre.rolling_resistance, |s, v| s.params.tyre.rolling_resistance = v)
             .describe("Rolling resistance coefficient")
-            .start(0.012),
-        V::real_parameter("tyre_low_speed", 31, |s| s.params.tyre.low_speed, |s, v| s.params.tyre.low_speed = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.tyre.rolling_resistance),
+        V::real_parameter("tyre_low_speed", vr::TYRE_LOW_SPEED, |s| s.params.tyre.low_speed, |s, v| s.params.tyre.low_speed = v)
             .describe("Speed below which the slip definition uses this speed as its denominator")
             .unit("m/s")
-            .start(1.0),
-        V::real_parameter("brake_torque_front", 32, |s| s.params.brake_torque_front, |s, v| s.params.brake_torque_front = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.tyre.low_speed),
+        V::real_parameter("brake_torque_front", vr::BRAKE_TORQUE_FRONT, |s| s.params.brake_torque_front, |s, v| s.params.brake_torque_front = v)
             .describe("Full brake torque of the front axle")
             .unit("N.m")
-            .start(3000.0),
-        V::real_parameter("brake_torque_rear", 33, |s| s.params.brake_torque_rear, |s, v| s.params.brake_torque_rear = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.brake_torque_front),
+        V::real_parameter("brake_torque_rear", vr::BRAKE_TORQUE_REAR, |s| s.params.brake_torque_rear, |s, v| s.params.brake_torque_rear = v)
             .describe("Full brake torque of the rear axle")
             .unit("N.m")
-            .start(1500.0),
-        V::real_parameter("brake_start", 34, |s| s.params.brake_start, |s, v| s.params.brake_start = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.brake_torque_rear),
+        V::real_parameter("brake_start", vr::BRAKE_START, |s| s.params.brake_start, |s, v| s.params.brake_start = v)
             .describe("Time of the braking decision")
             .unit("s")
-            .start(0.0),
-        V::real_parameter("brake_ramp_time", 35, |s| s.params.brake_ramp_time, |s, v| s.params.brake_ramp_time = v)
+            .start(D.brake_start),
+        V::real_parameter("brake_ramp_time", vr::BRAKE_RAMP_TIME, |s| s.params.brake_ramp_time, |s, v| s.params.brake_ramp_time = v)
             .describe("Time for the brake torque to rise from zero to full (study: 0.5 s)")
             .unit("s")
-            .start(0.5),
-        V::real_parameter("abs_gain", 36, |s| s.params.abs_gain, |s, v| s.params.abs_gain = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.brake_ramp_time),
+        V::real_parameter("abs_gain", vr::ABS_GAIN, |s| s.params.abs_gain, |s, v| s.params.abs_gain = v)
             .describe("ABS: brake torque correction per unit slip error")
             .unit("N.m")
-            .start(20_000.0),
-        V::real_parameter("wing_max_angle", 37, |s| s.params.wing_max_angle, |s, v| s.params.wing_max_angle = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.abs_gain),
+        V::real_parameter("wing_max_angle", vr::WING_MAX_ANGLE, |s| s.params.wing_max_angle, |s, v| s.params.wing_max_angle = v)
             .describe("Air-brake wing angle (study: 50 degrees)")
             .unit("rad")
-            .start(0.8726646259971648),
-        V::real_parameter("wing_rotation_rate", 38, |s| s.params.wing_rate, |s, v| s.params.wing_rate = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.wing_max_angle),
+        V::real_parameter("wing_rotation_rate", vr::WING_ROTATION_RATE, |s| s.params.wing_rate, |s, v| s.params.wing_rate = v)
             .describe("Wing rotation rate when moving (study: 5.82 rad/s)")
             .unit("rad/s")
-            .start(5.82),
-        V::real_parameter("v0", 39, |s| s.params.initial_speed, |s, v| s.params.initial_speed = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.wing_rate),
+        V::real_parameter("v0", vr::V0, |s| s.params.initial_speed, |s, v| s.params.initial_speed = v)
             .describe("Initial cruising speed (study: 40.31 m/s)")
             .unit("m/s")
-            .start(40.31),
-        V::real_parameter("friction_speed_decay", 42, |s| s.params.tyre.friction_speed_decay, |s, v| s.params.tyre.friction_speed_decay = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.initial_speed),
+        V::real_parameter("friction_speed_decay", vr::FRICTION_SPEED_DECAY, |s| s.params.tyre.friction_speed_decay, |s, v| s.params.tyre.friction_speed_decay = v)
             .describe("Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)")
-            .start(0.13),
-        V::real_parameter("stop_speed", 40, |s| s.params.stop_speed, |s, v| s.params.stop_speed = v)
+            .min(limits::NON_NEGATIVE_MIN)
+            .start(D.tyre.friction_speed_decay),
+        V::real_parameter("stop_speed", vr::STOP_SPEED, |s| s.params.stop_speed, |s, v| s.params.stop_speed = v)
             .describe("Speed below which the car counts as stopped and the run ends")
             .unit("m/s")
-            .start(0.01),
-        V::real_parameter("substep", 41, |s| s.params.substep, |s, v| s.params.substep = v)
+            .greater_than(limits::POSITIVE_ABOVE)
+            .start(D.stop_speed),
+        V::real_parameter("substep", vr::SUBSTEP, |s| s.params.substep, |s, v| s.params.substep = v)
             .describe("Internal integration substep")
             .unit("s")
-            .start(2.0e-4),
-        V::enumeration_parameter("brake_mode", 0, "BrakeMode", |s| brake_mode_value(s.params.brake_mode), |s, v| {
-            s.params.brake_mode = if v == 2 { BrakeMode::Abs } else { BrakeMode::Lock }
+            .greater_than(limits::POSITIVE_ABOVE)
+            .max(limits::SUBSTEP_MAX)
+            .start(D.substep),
+        V::enumeration_parameter("brake_mode", vr::BRAKE_MODE, "BrakeMode", |s| brake_mode_value(s.params.brake_mode), |s, v| {
+            s.params.brake_mode = if v == BrakeMode::Abs as i32 { BrakeMode::Abs } else { BrakeMode::Lock }
         })
         .describe("How the brakes are applied")
-        .start_integer(1),
-        V::enumeration_parameter("wing_mode", 1, "WingMode", |s| wing_mode_value(s.params.wing_mode), |s, v| {
-            s.params.wing_mode = if v == 2 { WingMode::Moving } else { WingMode::Stationary }
+        .start_integer(D.brake_mode as i32),
+        V::enumeration_parameter("wing_mode", vr::WING_MODE, "WingMode", |s| wing_mode_value(s.params.wing_mode), |s, v| {
+            s.params.wing_mode = if v == WingMode::Moving as i32 { WingMode::Moving } else { WingMode::Stationary }
         })
         .describe("What the rear wing does at the braking decision")
-        .start_integer(1),
-        V::real_input("aero_Fx", 100, |s| s.aero.fx, |s, v| s.set_aero(|a| a.fx = v))
+        .start_integer(D.wing_mode as i32),
+        V::real_input("aero_Fx", vr::AERO_FX, |s| s.aero.fx, |s, v| s.set_aero(|a| a.fx = v))
             .describe("Aerodynamic longitudinal force on the body (ISO 8855; drag is negative)")
             .unit("N")
-            .start(0.0),
-        V::real_input("aero_Fz", 101, |s| s.aero.fz, |s, v| s.set_aero(|a| a.fz = v))
+            .start(A.fx),
+        V::real_input("aero_Fz", vr::AERO_FZ, |s| s.aero.fz, |s, v| s.set_aero(|a| a.fz = v))
             .describe("Aerodynamic vertical force on the body (ISO 8855; downforce is negative)")
             .unit("N")
-            .start(0.0),
-        V::real_input("aero_My", 102, |s| s.aero.my, |s, v| s.set_aero(|a| a.my = v))
+            .start(A.fz),
+        V::real_input("aero_My", vr::AERO_MY, |s| s.aero.my, |s, v| s.set_aero(|a| a.my = v))
             .describe("Aerodynamic pitching moment about the actual CG (nose-down positive)")
             .unit("N.m")
-            .start(0.0),
-        V::real_output("x", 200, |s| s.sim.state.x).describe("CG position along the road").unit("m").depends_on(&[]),
-        V::real_output("vx", 201, |s| s.sim.state.vx).describe("Forward speed").unit("m/s").depends_on(&[]),
-        V::real_output("ax", 202, |s| s.sim.eval.ax)
+            .start(A.my),
+        V::real_output("x", vr::X, |s| s.sim.state.x).describe("CG position along the road").unit("m").depends_on(&[]),
+        V::real_output("vx", vr::VX, |s| s.sim.state.vx).describe("Forward speed").unit("m/s").depends_on(&[]),
+        V::real_output("ax", vr::AX, |s| s.sim.eval.ax)
             .describe("Longitudinal acceleration (braking is negative)")
             .unit("m/s2"),
-        V::real_output("heave", 203, |s| s.sim.state.heave)
+        V::real_output("heave", vr::HEAVE, |s| s.sim.state.heave)
             .describe("CG vertical displacement from the design position (up)")
             .unit("m")
             .depends_on(&[]),
-        V::real_output("heave_rate", 204, |s| s.sim.state.heave_rate).describe("Heave rate").unit("m/s").depends_on(&[]),
-        V::real_output("pitch", 205, |s| s.sim.state.pitch)
+        V::real_output("heave_rate", vr::HEAVE_RATE, |s| s.sim.state.heave_rate).describe("Heave rate").unit("m/s").depends_on(&[]),
+        V::real_output("pitch", vr::PITCH, |s| s.sim.state.pitch)
             .describe("Pitch angle from design (nose-down positive)")
             .unit("rad")
             .depends_on(&[]),
-        V::real_output("pitch_rate", 206, |s| s.sim.state.pitch_rate).describe("Pitch rate").unit("rad/s").depends_on(&[]),
-        V::real_output("wing_angle", 207, |s| s.sim.wing().0)
+        V::real_output("pitch_rate", vr::PITCH_RATE, |s| s.sim.state.pitch_rate).describe("Pitch rate").unit("rad/s").depends_on(&[]),
+        V::real_output("wing_angle", vr::WING_ANGLE, |s| s.sim.wing().0)
             .describe("Wing angle relative to the body (0 = zero position)")
             .unit("rad")
             .depends_on(&[]),
-        V::real_output("wing_rate", 208, |s| s.sim.wing().1).describe("Wing angular rate").unit("rad/s").depends_on(&[]),
-        V::real_output("omega_front", 209, |s| s.sim.state.omega_front).describe("Front wheel speed").unit("rad/s").depends_on(&[]),
-        V::real_output("omega_rear", 210, |s| s.sim.state.omega_rear).describe("Rear wheel speed").unit("rad/s").depends_on(&[]),
-        V::real_output("slip_front", 211, |s| s.sim.eval.slip_front).describe("Front longitudinal slip ratio (braking negative)"),
-        V::real_output("slip_rear", 212, |s| s.sim.eval.slip_rear).describe("Rear longitudinal slip ratio"),
-        V::real_output("Fz_front", 213, |s| s.sim.eval.fz_front).describe("Front axle normal load from the road").unit("N"),
-        V::real_output("Fz_rear", 214, |s| s.sim.eval.fz_rear).describe("Rear axle normal load from the road").unit("N"),
-        V::real_output("load_ratio", 215, Vehicle::load_ratio).describe("Front/rear axle normal load ratio"),
-        V::real_output("Fx_front", 216, |s| s.sim.eval.fx_front).describe("Front axle longitudinal tyre force").unit("N"),
-        V::real_output("Fx_rear", 217, |s| s.sim.eval.fx_rear).describe("Rear axle longitudinal tyre force").unit("N"),
-        V::real_output("brake_front", 218, |s| s.sim.eval.brake_front).describe("Front axle brake torque applied").unit("N.m"),
-        V::real_output("brake_rear", 219, |s| s.sim.eval.brake_rear).describe("Rear axle brake torque applied").unit("N.m"),
-        V::real_output("distance", 220, |s| s.sim.state.x - s.sim.start_x)
+        V::real_output("wing_rate", vr::WING_RATE, |s| s.sim.wing().1).describe("Wing angular rate").unit("rad/s").depends_on(&[]),
+        V::real_output("omega_front", vr::OMEGA_FRONT, |s| s.sim.state.omega_front).describe("Front wheel speed").unit("rad/s").depends_on(&[]),
+        V::real_output("omega_rear", vr::OMEGA_REAR, |s| s.sim.state.omega_rear).describe("Rear wheel speed").unit("rad/s").depends_on(&[]),
+        V::real_output("slip_front", vr::SLIP_FRONT, |s| s.sim.eval.slip_front).describe("Front longitudinal slip ratio (braking negative)"),
+        V::real_output("slip_rear", vr::SLIP_REAR, |s| s.sim.eval.slip_rear).describe("Rear longitudinal slip ratio"),
+        V::real_output("Fz_front", vr::FZ_FRONT, |s| s.sim.eval.fz_front).describe("Front axle normal load from the road").unit("N"),
+        V::real_output("Fz_rear", vr::FZ_REAR, |s| s.sim.eval.fz_rear).describe("Rear axle normal load from the road").unit("N"),
+        V::real_output("load_ratio", vr::LOAD_RATIO, Vehicle::load_ratio).describe("Front/rear axle normal load ratio"),
+        V::real_output("Fx_front", vr::FX_FRONT, |s| s.sim.eval.fx_front).describe("Front axle longitudinal tyre force").unit("N"),
+        V::real_output("Fx_rear", vr::FX_REAR, |s| s.sim.eval.fx_rear).describe("Rear axle longitudinal tyre force").unit("N"),
+        V::real_output("brake_front", vr::BRAKE_FRONT, |s| s.sim.eval.brake_front).describe("Front axle brake torque applied").unit("N.m"),
+        V::real_output("brake_rear", vr::BRAKE_REAR, |s| s.sim.eval.brake_rear).describe("Rear axle brake torque applied").unit("N.m"),
+        V::real_output("distance", vr::DISTANCE, |s| s.sim.state.x - s.sim.start_x)
             .describe("Distance travelled since the start")
             .unit("m")
             .depends_on(&[]),
-        V::boolean_output("stopped", 0, |s| s.sim.stopped).describe("The car has stopped").depends_on(&[]),
+        V::boolean_output("stopped", vr::STOPPED, |s| s.sim.stopped).describe("The car has stopped").depends_on(&[]),
     ];
 
     fn instantiate(_context: &InstantiateContext) -> Result<Self, SlaveError> {
-        let params = VehicleParameters::default();
-        let aero = AeroLoads::default();
+        let params = VehicleParameters::DEFAULT;
+        let aero = AeroLoads::NONE;
         let sim = Simulation::start(params.clone(), aero, 0.0).map_err(SlaveError::new)?;
         Ok(Vehicle { params, aero, sim })
     }
 
     fn initialize(&mut self, start_time: f64, _log: &Logger) -> Result<(), SlaveError> {
-        self.params
-            .damper_front
-            .validate("front")
-            .map_err(SlaveError::new)?;
-        self.params
-            .damper_rear
-            .validate("rear")
-            .map_err(SlaveError::new)?;
         self.sim = Simulation::start(self.params.clone(), self.aero, start_time)
             .map_err(SlaveError::new)?;
         Ok(())

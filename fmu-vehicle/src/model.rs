@@ -55,6 +55,15 @@ pub struct AeroLoads {
     pub my: f64,
 }
 
+impl AeroLoads {
+    /// No aerodynamic load: the Vehicle FMU's start values of its aerodynamic inputs.
+    pub const NONE: Self = Self {
+        fx: 0.0,
+        fz: 0.0,
+        my: 0.0,
+    };
+}
+
 /// Everything computed from a state: accelerations and the forces behind them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {

@@ -13,6 +13,20 @@ use crate::tyre::Tyre;
 /// Standard gravity (m/s^2).
 pub const GRAVITY: f64 = 9.80665;
 
+/// Limits of the parameters (SI units of each parameter): the Vehicle FMU declares them as
+/// its variables' min and max, and [`VehicleParameters::validate`] checks them, so the two
+/// read one source.
+pub mod limits {
+    /// Parameters that must be positive (masses, inertias, lengths, rates, speeds, the
+    /// Magic Formula's B, C and D) are greater than this.
+    pub const POSITIVE_ABOVE: f64 = 0.0;
+    /// Parameters that must not be negative (damping, torques, gains, angles, rolling
+    /// resistance) are at least this.
+    pub const NON_NEGATIVE_MIN: f64 = 0.0;
+    /// The longest internal substep (s) that still resolves the 16 Hz wheel hop.
+    pub const SUBSTEP_MAX: f64 = 0.01;
+}
+
 /// How the brakes are driven once the braking decision is taken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BrakeMode {
@@ -102,39 +116,44 @@ pub struct VehicleParameters {
 
 impl Default for VehicleParameters {
     fn default() -> Self {
-        Self {
-            sprung_mass: 1300.0,
-            pitch_inertia: 1200.0,
-            wheelbase: 2.370,
-            cg_to_front_axle: 0.44 * 2.370,
-            cg_height: 0.48,
-            unsprung_mass_front: 70.0,
-            unsprung_mass_rear: 60.0,
-            wheel_inertia: 0.9,
-            spring_rate_front: 61.0e3,
-            spring_rate_rear: 44.0e3,
-            damper_front: DamperSettings::SPORTS_FRONT,
-            damper_rear: DamperSettings::SPORTS_REAR,
-            tyre: Tyre::study_default(),
-            bump_stop_clearance: 0.07,
-            bump_stop_rate: 500.0e3,
-            brake_torque_front: 3000.0,
-            brake_torque_rear: 1500.0,
-            brake_start: 0.0,
-            brake_ramp_time: 0.5,
-            brake_mode: BrakeMode::Lock,
-            abs_gain: 20_000.0,
-            wing_mode: WingMode::Stationary,
-            wing_max_angle: 50.0_f64.to_radians(),
-            wing_rate: 5.82,
-            initial_speed: 40.31,
-            stop_speed: 0.01,
-            substep: 2.0e-4,
-        }
+        Self::DEFAULT
     }
 }
 
 impl VehicleParameters {
+    /// The defaults, each with its source in the field's documentation: the Vehicle FMU's
+    /// start values are read from here, so what a host sees before setting a parameter and
+    /// what the model starts from are one fact.
+    pub const DEFAULT: Self = Self {
+        sprung_mass: 1300.0,
+        pitch_inertia: 1200.0,
+        wheelbase: 2.370,
+        cg_to_front_axle: 0.44 * 2.370,
+        cg_height: 0.48,
+        unsprung_mass_front: 70.0,
+        unsprung_mass_rear: 60.0,
+        wheel_inertia: 0.9,
+        spring_rate_front: 61.0e3,
+        spring_rate_rear: 44.0e3,
+        damper_front: DamperSettings::SPORTS_FRONT,
+        damper_rear: DamperSettings::SPORTS_REAR,
+        tyre: Tyre::study_default(),
+        bump_stop_clearance: 0.07,
+        bump_stop_rate: 500.0e3,
+        brake_torque_front: 3000.0,
+        brake_torque_rear: 1500.0,
+        brake_start: 0.0,
+        brake_ramp_time: 0.5,
+        brake_mode: BrakeMode::Lock,
+        abs_gain: 20_000.0,
+        wing_mode: WingMode::Stationary,
+        wing_max_angle: 50.0_f64.to_radians(),
+        wing_rate: 5.82,
+        initial_speed: 40.31,
+        stop_speed: 0.01,
+        substep: 2.0e-4,
+    };
+
     /// Distance from the sprung CG back to the rear axle (m).
     pub fn cg_to_rear_axle(&self) -> f64 {
         self.wheelbase - self.cg_to_front_axle
@@ -145,57 +164,65 @@ impl VehicleParameters {
         self.sprung_mass + self.unsprung_mass_front + self.unsprung_mass_rear
     }
 
-    /// Checks that the parameters describe a physical car; the message names the first
-    /// offending parameter.
+    /// Checks that the parameters describe a physical car: each in its range of [`limits`]
+    /// (the ranges the Vehicle FMU declares), and the CG between the axles. The message
+    /// names the first offending parameter by its FMI variable name.
     pub fn validate(&self) -> Result<(), String> {
-        let positive = [
+        use limits::{NON_NEGATIVE_MIN, POSITIVE_ABOVE, SUBSTEP_MAX};
+        for (name, value) in self.positive() {
+            if !(value.is_finite() && value > POSITIVE_ABOVE) {
+                return Err(format!(
+                    "{name} = {value} must be finite and > {POSITIVE_ABOVE}"
+                ));
+            }
+        }
+        for (name, value) in self.non_negative() {
+            if !(value.is_finite() && value >= NON_NEGATIVE_MIN) {
+                return Err(format!(
+                    "{name} = {value} must be finite and >= {NON_NEGATIVE_MIN}"
+                ));
+            }
+        }
+        for (name, value) in [
+            ("brake_start", self.brake_start),
+            ("mf_E", self.tyre.magic_formula.e),
+        ] {
+            if !value.is_finite() {
+                return Err(format!("{name} = {value} must be finite"));
+            }
+        }
+        if self.substep > SUBSTEP_MAX {
+            return Err(format!(
+                "substep = {} s is too long for the 16 Hz wheel hop (at most {SUBSTEP_MAX} s)",
+                self.substep
+            ));
+        }
+        if self.cg_to_front_axle >= self.wheelbase {
+            return Err(format!(
+                "cg_to_front_axle = {} m must lie between the axles (0, {} m)",
+                self.cg_to_front_axle, self.wheelbase
+            ));
+        }
+        Ok(())
+    }
+
+    /// The parameters that must be > [`limits::POSITIVE_ABOVE`], by FMI variable name.
+    fn positive(&self) -> [(&'static str, f64); 22] {
+        let tyre = &self.tyre;
+        [
             ("sprung_mass", self.sprung_mass),
             ("pitch_inertia", self.pitch_inertia),
             ("wheelbase", self.wheelbase),
+            ("cg_to_front_axle", self.cg_to_front_axle),
             ("cg_height", self.cg_height),
             ("unsprung_mass_front", self.unsprung_mass_front),
             ("unsprung_mass_rear", self.unsprung_mass_rear),
             ("wheel_inertia", self.wheel_inertia),
             ("spring_rate_front", self.spring_rate_front),
             ("spring_rate_rear", self.spring_rate_rear),
+            ("damper_front_knee", self.damper_front.knee),
+            ("damper_rear_knee", self.damper_rear.knee),
             ("bump_stop_clearance", self.bump_stop_clearance),
-            ("substep", self.substep),
-            ("stop_speed", self.stop_speed),
-        ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} = {value} must be finite and > 0"));
-            }
-        }
-        let non_negative = [
-            ("bump_stop_rate", self.bump_stop_rate),
-            ("brake_torque_front", self.brake_torque_front),
-            ("brake_torque_rear", self.brake_torque_rear),
-            ("brake_ramp_time", self.brake_ramp_time),
-            ("abs_gain", self.abs_gain),
-            ("wing_max_angle", self.wing_max_angle),
-            ("wing_rate", self.wing_rate),
-            ("initial_speed", self.initial_speed),
-        ];
-        for (name, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(format!("{name} = {value} must be finite and >= 0"));
-            }
-        }
-        if !(self.cg_to_front_axle > 0.0 && self.cg_to_front_axle < self.wheelbase) {
-            return Err(format!(
-                "cg_to_front_axle = {} m must lie between the axles (0, {} m)",
-                self.cg_to_front_axle, self.wheelbase
-            ));
-        }
-        if !self.brake_start.is_finite() {
-            return Err(format!(
-                "brake_start = {} s must be finite",
-                self.brake_start
-            ));
-        }
-        let tyre = &self.tyre;
-        let tyre_positive = [
             ("tyre_free_radius", tyre.free_radius),
             ("tyre_vertical_stiffness", tyre.vertical_stiffness),
             ("road_friction", tyre.road_friction_scale),
@@ -203,30 +230,34 @@ impl VehicleParameters {
             ("mf_C", tyre.magic_formula.c),
             ("mf_D", tyre.magic_formula.d),
             ("tyre_low_speed", tyre.low_speed),
-        ];
-        for (name, value) in tyre_positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} = {value} must be finite and > 0"));
-            }
-        }
-        for (name, value) in [
+            ("stop_speed", self.stop_speed),
+            ("substep", self.substep),
+        ]
+    }
+
+    /// The parameters that must be >= [`limits::NON_NEGATIVE_MIN`], by FMI variable name.
+    fn non_negative(&self) -> [(&'static str, f64); 19] {
+        let (front, rear, tyre) = (&self.damper_front, &self.damper_rear, &self.tyre);
+        [
+            ("damper_front_bump_low", front.bump_low),
+            ("damper_front_bump_high", front.bump_high),
+            ("damper_front_rebound_low", front.rebound_low),
+            ("damper_front_rebound_high", front.rebound_high),
+            ("damper_rear_bump_low", rear.bump_low),
+            ("damper_rear_bump_high", rear.bump_high),
+            ("damper_rear_rebound_low", rear.rebound_low),
+            ("damper_rear_rebound_high", rear.rebound_high),
+            ("bump_stop_rate", self.bump_stop_rate),
             ("tyre_vertical_damping", tyre.vertical_damping),
             ("rolling_resistance", tyre.rolling_resistance),
+            ("brake_torque_front", self.brake_torque_front),
+            ("brake_torque_rear", self.brake_torque_rear),
+            ("brake_ramp_time", self.brake_ramp_time),
+            ("abs_gain", self.abs_gain),
+            ("wing_max_angle", self.wing_max_angle),
+            ("wing_rotation_rate", self.wing_rate),
+            ("v0", self.initial_speed),
             ("friction_speed_decay", tyre.friction_speed_decay),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(format!("{name} = {value} must be finite and >= 0"));
-            }
-        }
-        if !tyre.magic_formula.e.is_finite() {
-            return Err(format!("mf_E = {} must be finite", tyre.magic_formula.e));
-        }
-        if self.substep > 0.01 {
-            return Err(format!(
-                "substep = {} s is too long for the 16 Hz wheel hop (at most 0.01 s)",
-                self.substep
-            ));
-        }
-        Ok(())
+        ]
     }
 }

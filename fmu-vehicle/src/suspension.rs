@@ -51,27 +51,6 @@ impl DamperSettings {
             self.rebound_high,
         )
     }
-
-    /// Checks the settings (knee > 0, damping >= 0); the message names `axle`.
-    pub fn validate(&self, axle: &str) -> Result<(), String> {
-        if !(self.knee.is_finite() && self.knee > 0.0) {
-            return Err(format!(
-                "damper_{axle}_knee = {} m/s must be > 0",
-                self.knee
-            ));
-        }
-        for (name, value) in [
-            ("bump_low", self.bump_low),
-            ("bump_high", self.bump_high),
-            ("rebound_low", self.rebound_low),
-            ("rebound_high", self.rebound_high),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(format!("damper_{axle}_{name} = {value} N s/m must be >= 0"));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// A damper's force (N, resisting) against its compression speed (m/s, positive in bump),
