@@ -7,6 +7,10 @@
 //! A trigger time below zero means "never"; a trigger fires on the first step that starts
 //! at or after it (terminate: the first step that reaches it).
 
+#![forbid(unsafe_code)]
+
+use std::borrow::Cow;
+
 use fmi2::{
     DefaultExperimentInfo, EnumerationTypeInfo, InstantiateContext, Logger, ModelInfo, Slave,
     SlaveError, StepOutcome, Variable,
@@ -39,14 +43,44 @@ pub struct FaultInjector {
     pub y: f64,
     /// Completed steps.
     pub steps: i32,
-    /// A label, echoed through a String parameter.
-    pub label: String,
+    /// A label, echoed through a String parameter (borrowed while it is the default).
+    pub label: Cow<'static, str>,
     /// Selects nothing; exists to test Enumeration access (1 = first, 2 = second).
     pub mode: i32,
     /// A Boolean parameter echoed by the `flag_out` output.
     pub flag: bool,
 }
 
+impl FaultInjector {
+    /// A fresh instance: no fault armed, gain 1, at rest. The variable table's start values
+    /// are read from it.
+    pub const DEFAULT: Self = FaultInjector {
+        error_at: NEVER,
+        discard_at: NEVER,
+        max_step: 0.0,
+        step_cost: 0.0,
+        terminate_at: NEVER,
+        panic_at: NEVER,
+        panic_in_initialize: false,
+        gain: 1.0,
+        u: 0.0,
+        y: 0.0,
+        steps: 0,
+        label: Cow::Borrowed(LABEL),
+        mode: 1,
+        flag: true,
+    };
+}
+
+/// A trigger time that never fires (s).
+const NEVER: f64 = -1.0;
+
+/// Where the start values come from.
+const START: FaultInjector = FaultInjector::DEFAULT;
+/// The label of a fresh instance (`Cow::as_ref` is not const, so the table reads it here).
+const LABEL: &str = "fault injector";
+
+/// Value references, named once here and used by the table.
 mod vr {
     pub const ERROR_AT: u32 = 0;
     pub const DISCARD_AT: u32 = 1;
@@ -104,7 +138,7 @@ impl Slave for FaultInjector {
         )
         .describe("fmi2DoStep returns fmi2Error from this step start time on (< 0: never)")
         .unit("s")
-        .start(-1.0),
+        .start(START.error_at),
         V::real_parameter(
             "discard_at",
             vr::DISCARD_AT,
@@ -113,7 +147,7 @@ impl Slave for FaultInjector {
         )
         .describe("fmi2DoStep returns fmi2Discard from this step start time on (< 0: never)")
         .unit("s")
-        .start(-1.0),
+        .start(START.discard_at),
         V::real_parameter(
             "step_cost",
             vr::STEP_COST,
@@ -124,7 +158,7 @@ impl Slave for FaultInjector {
         .unit("s")
         .min(0.0)
         .max(1.0)
-        .start(0.0),
+        .start(START.step_cost),
         V::real_parameter(
             "max_step",
             vr::MAX_STEP,
@@ -133,7 +167,7 @@ impl Slave for FaultInjector {
         )
         .describe("fmi2DoStep discards steps longer than this (<= 0: no limit)")
         .unit("s")
-        .start(0.0),
+        .start(START.max_step),
         V::real_parameter(
             "terminate_at",
             vr::TERMINATE_AT,
@@ -142,7 +176,7 @@ impl Slave for FaultInjector {
         )
         .describe("The model asks to end the run when it reaches this time (< 0: never)")
         .unit("s")
-        .start(-1.0),
+        .start(START.terminate_at),
         V::real_parameter(
             "panic_at",
             vr::PANIC_AT,
@@ -151,24 +185,24 @@ impl Slave for FaultInjector {
         )
         .describe("fmi2DoStep panics from this step start time on (< 0: never)")
         .unit("s")
-        .start(-1.0),
+        .start(START.panic_at),
         V::real_parameter("gain", vr::GAIN, |s| s.gain, |s, v| s.gain = v)
             .describe("Gain on u")
             .unit("Hz")
             .min(-1000.0)
             .max(1000.0)
-            .start(1.0)
+            .start(START.gain)
             .tunable(),
         V::real_input("u", vr::U, |s| s.u, |s, v| s.u = v)
             .describe("Input, held over each step")
-            .start(0.0),
+            .start(START.u),
         V::real_output("y", vr::Y, |s| s.y)
             .describe("Integral of gain * u")
             .depends_on(&[]),
         V::integer_output("steps", vr::STEPS, |s| s.steps).describe("Completed steps"),
         V::enumeration_parameter("mode", vr::MODE, "Mode", |s| s.mode, |s, v| s.mode = v)
             .describe("An enumeration parameter")
-            .start_integer(1),
+            .start_integer(START.mode),
         V::boolean_parameter(
             "panic_in_initialize",
             vr::PANIC_IN_INITIALIZE,
@@ -176,38 +210,23 @@ impl Slave for FaultInjector {
             |s, v| s.panic_in_initialize = v,
         )
         .describe("Panic in fmi2ExitInitializationMode")
-        .start_boolean(false),
+        .start_boolean(START.panic_in_initialize),
         V::boolean_parameter("flag", vr::FLAG, |s| s.flag, |s, v| s.flag = v)
             .describe("A Boolean parameter")
-            .start_boolean(true),
+            .start_boolean(START.flag),
         V::boolean_output("flag_out", vr::FLAG_OUT, |s| s.flag).describe("Echo of flag"),
         V::string_parameter(
             "label",
             vr::LABEL,
             |s| &s.label,
-            |s, v| s.label = v.to_owned(),
+            |s, v| s.label = Cow::Owned(v.to_owned()),
         )
         .describe("A String parameter")
-        .start_string("fault injector"),
+        .start_string(LABEL),
     ];
 
     fn instantiate(_context: &InstantiateContext) -> Result<Self, SlaveError> {
-        Ok(FaultInjector {
-            error_at: -1.0,
-            discard_at: -1.0,
-            max_step: 0.0,
-            step_cost: 0.0,
-            terminate_at: -1.0,
-            panic_at: -1.0,
-            panic_in_initialize: false,
-            gain: 1.0,
-            u: 0.0,
-            y: 0.0,
-            steps: 0,
-            label: String::new(),
-            mode: 1,
-            flag: true,
-        })
+        Ok(FaultInjector::DEFAULT)
     }
 
     fn initialize(&mut self, _start_time: f64, _log: &Logger) -> Result<(), SlaveError> {
