@@ -26,6 +26,8 @@
 //! - `flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
 //!   coefficient map from steady CFD runs, into the Flow FMU's resources.
 
+#![forbid(unsafe_code)]
+
 mod beam;
 mod braking;
 mod chart;
