@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::logging::{LogCategory, Logger};
 use super::state_machine::Phase;
 use crate::ffi::fmi2Status;
-use crate::model_description::{BaseType, Causality, Initial, Variability};
+use crate::model_description::{BaseType, Causality, Initial, Variability, real_text};
 use crate::slave::{InstantiateContext, Slave, StepOutcome};
 use crate::variables::{
     BooleanValue, EnumerationValue, IntegerValue, RealValue, StringValue, Value, Variable,
@@ -577,10 +577,11 @@ impl<S: Slave> Core<S> {
             let above = real.max.is_some_and(|max| value > max);
             if below || above {
                 return usage(format!(
-                    "variable \"{}\": value {value} is outside [{}, {}]",
+                    "variable \"{}\": value {} is outside [{}, {}]",
                     variable.name,
-                    real.min.unwrap_or(f64::NEG_INFINITY),
-                    real.max.unwrap_or(f64::INFINITY)
+                    real_text(value),
+                    real_text(real.min.unwrap_or(f64::NEG_INFINITY)),
+                    real_text(real.max.unwrap_or(f64::INFINITY))
                 ));
             }
             Ok(())

@@ -507,8 +507,9 @@ fn real_attribute<S: serde::Serializer>(
     }
 }
 
-/// See [`real_attribute`].
-fn real_text(value: f64) -> String {
+/// A Real as the modelDescription writes it (see `real_attribute`); the glue's messages use
+/// it too, so a bound reads the same in the XML and in the log.
+pub(crate) fn real_text(value: f64) -> String {
     let plain = value.to_string();
     if plain.len() > 24 {
         format!("{value:e}")
