@@ -169,20 +169,17 @@ impl VehicleParameters {
     /// names the first offending parameter by its FMI variable name.
     pub fn validate(&self) -> Result<(), String> {
         use limits::{NON_NEGATIVE_MIN, POSITIVE_ABOVE, SUBSTEP_MAX};
-        for (name, value) in self.positive() {
-            if !(value.is_finite() && value > POSITIVE_ABOVE) {
-                return Err(format!(
-                    "{name} = {value} must be finite and > {POSITIVE_ABOVE}"
-                ));
-            }
-        }
-        for (name, value) in self.non_negative() {
-            if !(value.is_finite() && value >= NON_NEGATIVE_MIN) {
-                return Err(format!(
-                    "{name} = {value} must be finite and >= {NON_NEGATIVE_MIN}"
-                ));
-            }
-        }
+        // One check and one message for every parameter of a kind.
+        each_admitted(
+            &self.positive(),
+            |v| v > POSITIVE_ABOVE,
+            &format!("> {POSITIVE_ABOVE}"),
+        )?;
+        each_admitted(
+            &self.non_negative(),
+            |v| v >= NON_NEGATIVE_MIN,
+            &format!(">= {NON_NEGATIVE_MIN}"),
+        )?;
         for (name, value) in [
             ("brake_start", self.brake_start),
             ("mf_E", self.tyre.magic_formula.e),
@@ -259,5 +256,60 @@ impl VehicleParameters {
             ("v0", self.initial_speed),
             ("friction_speed_decay", tyre.friction_speed_decay),
         ]
+    }
+}
+
+/// Checks that every `(name, value)` is finite and `admits` it; the message names the first
+/// that is not and says `rule` (e.g. "> 0").
+fn each_admitted(
+    parameters: &[(&str, f64)],
+    admits: impl Fn(f64) -> bool,
+    rule: &str,
+) -> Result<(), String> {
+    match parameters
+        .iter()
+        .find(|(_, value)| !(value.is_finite() && admits(*value)))
+    {
+        Some((name, value)) => Err(format!("{name} = {value} must be finite and {rule}")),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_names_each_parameter_as_the_fmu_does() {
+        let check = |params: VehicleParameters| params.validate().unwrap_err();
+        let d = VehicleParameters::DEFAULT;
+        assert_eq!(d.validate(), Ok(()));
+        let slow = VehicleParameters {
+            initial_speed: -1.0,
+            ..d.clone()
+        };
+        assert_eq!(check(slow), "v0 = -1 must be finite and >= 0");
+        let damper_rear = DamperSettings {
+            knee: 0.0,
+            ..DamperSettings::SPORTS_REAR
+        };
+        let kneeless = VehicleParameters {
+            damper_rear,
+            ..d.clone()
+        };
+        assert_eq!(
+            check(kneeless),
+            "damper_rear_knee = 0 must be finite and > 0"
+        );
+        let coarse = VehicleParameters {
+            substep: 0.02,
+            ..d.clone()
+        };
+        assert!(check(coarse).starts_with("substep = 0.02 s is too long"));
+        let nose_heavy = VehicleParameters {
+            cg_to_front_axle: 3.0,
+            ..d
+        };
+        assert!(check(nose_heavy).starts_with("cg_to_front_axle = 3 m must lie between"));
     }
 }
