@@ -16,3 +16,9 @@ fn committed_model_description_matches_the_code() {
         panic!("{message}");
     }
 }
+
+/// The start values and ranges the table declares are the model's own.
+#[test]
+fn variable_table_matches_the_model() {
+    fmi2::conformance::assert_conforms::<Flow>();
+}

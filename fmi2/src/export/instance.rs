@@ -735,7 +735,8 @@ impl<S: Slave> Core<S> {
 impl<S: Slave> Drop for Core<S> {
     fn drop(&mut self) {
         for &state in &self.states {
-            // SAFETY: every address in `states` is a live box from `SavedState::into_raw`.
+            // SAFETY: every address in `states` is a live box from `SavedState::register`, not yet
+            // taken back by `SavedState::from_raw`.
             drop(unsafe { super::fmu_state::SavedState::<S>::from_raw(state) });
         }
     }

@@ -19,8 +19,9 @@
 //! again: 250 000 + 2 x 252 004 + 4 x 252 004 cell updates per root step). Refined MLUPS count
 //! the updates of every level, so they compare directly with the uniform lattice's; the
 //! difference is the cost of the level coupling and of the smaller blocks.
-//! Fluid at rest used to be the slow one: the decaying edge of the towed cylinder's sound
-//! waves made subnormal numbers, which the kernel now flushes (`kernel::FLUSH_BELOW`).
+//! The kernel flushes deviations below `kernel::FLUSH_BELOW`, so the decaying edge of the
+//! towed cylinder's sound waves makes no subnormal numbers, which would slow the fluid-at-rest
+//! case (`docs/validation.md#solver-speed`).
 //!
 //! The development machines are virtual and share their host: one run's figures scatter by
 //! a factor of up to two. Each case is therefore timed in blocks of ten steps, and the table

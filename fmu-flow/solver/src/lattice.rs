@@ -25,9 +25,9 @@
 //! last place of the deviations, the same order as the rounding to `f32` storage that the
 //! `f64` path incurs anyway. It is the same operator (same Guo forcing, same Smagorinsky
 //! time): computed in `f64` it reproduces the general path bit for bit, and in `f32` a single
-//! collision agrees with it to about 2e-7 relative (unit test in the `kernel` module). Steady
-//! flows at fine resolution feel the somewhat higher round-off floor: the Poiseuille error at
-//! 32 rows rises from 2.80e-4 to 3.12e-4.
+//! collision agrees with it to round-off (unit test in the `kernel` module). Steady flows at
+//! fine resolution feel the somewhat higher round-off floor (the measured figures:
+//! `docs/validation.md#the-collision-and-the-f32-fast-path`).
 //!
 //! Walls use half-way bounce-back: a population that would come from a wall cell is the
 //! cell's own post-collision population in the opposite direction, plus the moving-wall term
@@ -192,16 +192,16 @@ pub struct Lattice {
 /// come from the body, and collide.
 ///
 /// The configurations (car, beam) use the default; `validate-flow` judges the DFG cylinder
-/// benchmarks with `Rebuilt` (`docs/validation.md`). `Regularized` leaves the DFG 2D-2 lift
-/// about 1 % short at every grid (Cl_max 0.9873 at D = 80 against 0.99-1.01), through a wall
-/// position that moves with tau. `Trt` removes that dependence at fixed spacing, but weakens
-/// the shedding on coarse grids (Cl_max 0.33 against 0.88 at D = 10), and at air's viscosity
-/// its odd relaxation time grows without bound: the coarse beam in a symmetric stream grew
-/// 2.4e-3 N of lift in 0.3 s against 6e-6 N (`tests/beam.rs`). `Rebuilt` holds a cut wall in
-/// steady flow at every tau (cut-wall Poiseuille error at most 3.2e-4 at tau 0.505 against
-/// 3.6e-2), conserves mass exactly and converges at second order in the DFG 2D-1 drag
-/// (5.5842 at D = 40), but has not been tried on the car or the beam (tau - 1/2 about 1e-4,
-/// Smagorinsky, forced frame).
+/// benchmarks with `Rebuilt`. `Regularized` leaves the DFG 2D-2 lift about 1 % short at every
+/// grid, through a wall position that moves with tau. `Trt` removes that dependence at fixed
+/// spacing, but weakens the shedding on coarse grids, and at air's viscosity its odd
+/// relaxation time grows without bound (`tests/beam.rs` shows the lift it grows on the coarse
+/// beam in a symmetric stream). `Rebuilt` holds a cut wall in steady flow at every tau,
+/// conserves mass exactly and converges at second order in the DFG 2D-1 drag, but has not
+/// been tried on the car or the beam (tau - 1/2 about 1e-4, Smagorinsky, forced frame). The
+/// measured figures: `docs/validation.md#where-the-closures-stand`,
+/// `#trt-at-the-wall-nodes`, `#the-steady-wall-error-by-cut-fraction` and
+/// `#why-the-balance-is-per-body`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WallCollision {
     /// Like every other node ([`crate::collision::collide`]); every configuration uses it.

@@ -27,10 +27,9 @@ fn dfg_2d1_on_a_coarse_grid() {
 
 /// 2D-2 (Re 100, U_max = 1.5): vortex shedding. Published bounds: Cd_max 3.22-3.24, Cl_max
 /// 0.99-1.01, Strouhal 0.295-0.305, pressure difference 2.46-2.50. D = 10 cells resolves the
-/// boundary layer with about one cell: Cd_max 3.51 (9 % high), Cl_max 0.87, St 0.297, dp 2.66
-/// (3.25, 0.91, 0.302, 2.52 at D = 20 with half the lattice speed); the rebuilt walls give
-/// 3.43, 1.01, 0.297, 2.61 on D = 10. The bounds catch a solver that stops shedding, sheds at the wrong
-/// rate or loses the force scale.
+/// boundary layer with about one cell (what the two closures give there:
+/// `docs/validation.md#coarse-dfg-tests`). The bounds catch a solver that stops shedding, sheds
+/// at the wrong rate or loses the force scale.
 #[test]
 fn dfg_2d2_sheds_vortices_on_a_coarse_grid() {
     for walls in CLOSURES {
@@ -65,9 +64,9 @@ fn dfg_2d2_sheds_on_a_coarse_grid_with(walls: WallCollision) {
 }
 
 /// 2D-3: the inflow rises and falls as 1.5 sin(pi t / 8) m/s over 8 s, the direct test of a
-/// time-varying inflow. Published bounds: Cd_max 2.93-2.97, Cl_max 0.47-0.49. On D = 10
-/// cells Cd_max is 12 % high (3.31) and Cl_max 0.36 low with the regularized walls, 3.19 and
-/// 0.48 with the rebuilt ones; `cargo xtask validate-flow` runs up to D = 80.
+/// time-varying inflow. Published bounds: Cd_max 2.93-2.97, Cl_max 0.47-0.49. D = 10 cells
+/// is coarse for them (`docs/validation.md#coarse-dfg-tests`); `cargo xtask validate-flow`
+/// runs up to D = 80.
 #[test]
 fn dfg_2d3_follows_a_time_varying_inflow_on_a_coarse_grid() {
     for walls in CLOSURES {

@@ -28,16 +28,17 @@ fn channel_with_cylinder() -> Lattice {
     lattice
 }
 
-fn bits(lattice: &Lattice) -> Vec<u32> {
-    let mut bits: Vec<u32> = lattice
+/// Every velocity and density (f32) and the body's loads (f64), as their bits.
+fn bits(lattice: &Lattice) -> Vec<u64> {
+    let mut bits: Vec<u64> = lattice
         .ux
         .iter()
         .chain(&lattice.uy)
         .chain(&lattice.rho)
-        .map(|v| v.to_bits())
+        .map(|v| u64::from(v.to_bits()))
         .collect();
     let (fx, fy, m) = lattice.body_loads[0];
-    bits.extend([fx, fy, m].iter().map(|v| v.to_bits() as u32));
+    bits.extend([fx, fy, m].iter().map(|v| v.to_bits()));
     bits
 }
 

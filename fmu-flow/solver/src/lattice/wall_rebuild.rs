@@ -34,8 +34,9 @@
 //! A pre-pass of the step ([`rebuild_wall_nodes`]) rebuilds every wall node once, from the
 //! populations the nodes pull, and sums the bodies' mass; the collision and the momentum
 //! exchange then read the stored result. The known populations are kept: rebuilding the whole
-//! node was more accurate in steady flow but let a wall-normal velocity grow at the wall in a
-//! scratch cut-wall Poiseuille run (q 0.5, tau 0.52). The momentum exchange uses the rebuilt
+//! node is more accurate in steady flow but lets a wall-normal velocity grow at the wall in
+//! the cut-wall Poiseuille flow at q 0.5 and tau 0.52
+//! (`docs/validation.md#rebuilt-wall-populations`). The momentum exchange uses the rebuilt
 //! populations as the ones that came from the body, so the force is the momentum the fluid
 //! received.
 
@@ -112,8 +113,8 @@ impl RebuiltNode {
 /// whole neither gains nor loses mass while each node may exchange some with it. A curved
 /// surface is a staircase of link midpoints that the tangential flow crosses, so the exact
 /// lattice flow does exchange mass through single nodes' links; forcing each node's balance
-/// to zero (an earlier form) made the DFG 2D-1 drag converge at order 0.67 instead of 2.15
-/// (`docs/validation.md`, "Rebuilt wall populations").
+/// to zero would make the DFG 2D-1 drag converge at order 0.67 instead of 2.15
+/// (`docs/validation.md#why-the-balance-is-per-body`).
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct BodyMass {
     /// Mass sent toward the body, less the unscaled part of what comes back.
