@@ -4,6 +4,7 @@
 //! results ([`results`], [`run`]).
 
 pub mod algorithm;
+pub mod communication;
 pub mod import;
 pub mod info;
 pub mod results;

@@ -13,6 +13,7 @@ use crate::algorithm::{
     CouplingAlgorithm, Exchange, GaussSeidel, Jacobi, ParallelJacobi, StepOutcome, StepPool,
 };
 use crate::algorithm::{exchange_all, lock};
+use crate::communication::{CommunicationPoints, communication_points};
 use crate::import::{FmuError, Instance};
 use crate::results::{JSON_FILE, RecordError, Recorder, WriteError, write_json};
 use crate::system::{AlgorithmKind, System, Threads, Value};
@@ -91,26 +92,6 @@ pub enum RunError {
     /// A results file could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
-}
-
-/// The communication points `start + n h`, ending exactly at `stop` (a shorter last step
-/// when the interval is not a whole number of steps).
-pub fn communication_points(start: f64, stop: f64, step: f64) -> impl Iterator<Item = (f64, f64)> {
-    let whole = ((stop - start) / step * (1.0 + 1e-12)).floor() as u64;
-    let last_full = start + whole as f64 * step;
-    let remainder = stop - last_full;
-    let extra = remainder > 1e-9 * step;
-    (0..whole)
-        .map(move |n| {
-            let time = start + n as f64 * step;
-            let next = if n + 1 == whole && !extra {
-                stop
-            } else {
-                start + (n + 1) as f64 * step
-            };
-            (time, next - time)
-        })
-        .chain(extra.then_some((last_full, remainder)))
 }
 
 /// Instantiates, parameterizes and initializes every instance of `system`.
@@ -194,11 +175,7 @@ pub fn run(system: &System, options: &RunOptions) -> Result<RunSummary, RunError
             recorder: &mut recorder,
             state: &mut state,
             bar: progress_bar(system, options),
-            points: Box::new(communication_points(
-                system.start_time,
-                system.stop_time,
-                system.step,
-            )),
+            points: communication_points(system.start_time, system.stop_time, system.step),
         };
         let outcome = stepping.run(system);
         if let Some(bar) = &stepping.bar {
@@ -342,7 +319,7 @@ struct Stepping<'a> {
     recorder: &'a mut Recorder,
     state: &'a mut Progress,
     bar: Option<indicatif::ProgressBar>,
-    points: Box<dyn Iterator<Item = (f64, f64)>>,
+    points: CommunicationPoints,
 }
 
 impl Stepping<'_> {
@@ -473,22 +450,4 @@ pub fn default_out_dir(system_file: &Path) -> PathBuf {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "system".into());
     system_file.with_file_name(format!("{stem}-results"))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::communication_points;
-
-    #[test]
-    fn communication_points_end_exactly_at_the_stop_time() {
-        let points: Vec<_> = communication_points(0.0, 1.0, 0.1).collect();
-        assert_eq!(points.len(), 10);
-        assert_eq!(points[3].0, 0.30000000000000004);
-        let (t, h) = points[9];
-        assert_eq!(t + h, 1.0);
-        let points: Vec<_> = communication_points(0.0, 1.05, 0.1).collect();
-        assert_eq!(points.len(), 11);
-        let (t, h) = points[10];
-        assert!((h - 0.05).abs() < 1e-12 && t + h == 1.05, "{t} {h}");
-    }
 }

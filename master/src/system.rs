@@ -454,7 +454,7 @@ impl Resolver<'_> {
                 "step = {step} s must be > 0 and no longer than the run"
             ));
         }
-        let whole_steps = crate::run::communication_points(start_time, stop_time, step)
+        let whole_steps = crate::communication::communication_points(start_time, stop_time, step)
             .all(|(_, h)| (h - step).abs() <= 1e-9 * step);
         for instance in &instances {
             let cs = instance.fmu.description.co_simulation.as_ref();
