@@ -19,7 +19,8 @@ use master::algorithm::{
     CouplingAlgorithm, Exchange, GaussSeidel, Jacobi, ParallelJacobi, StepPool, exchange_all, lock,
 };
 use master::import::{Fmu, Instance};
-use master::system::{Overrides, System};
+use master::load::Overrides;
+use master::system::System;
 
 const STEP: f64 = 1e-5;
 const KC: f64 = 5.0;

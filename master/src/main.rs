@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use master::import::Fmu;
+use master::load::{Overrides, ParameterOverride};
 use master::run::{Outcome, RunOptions, default_out_dir, run};
-use master::system::{AlgorithmKind, Overrides, ParameterOverride, System};
+use master::system::{AlgorithmKind, System};
 
 /// A headless FMI 2.0 Co-Simulation master.
 #[derive(Parser)]

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use fmi2::model_description::BaseType;
 use serde_json::json;
 
 use crate::algorithm::{
@@ -16,7 +17,7 @@ use crate::algorithm::{exchange_all, lock};
 use crate::communication::{CommunicationPoints, communication_points};
 use crate::import::{FmuError, Instance};
 use crate::results::{JSON_FILE, RecordError, Recorder, WriteError, write_json};
-use crate::system::{AlgorithmKind, System, Threads, Value};
+use crate::system::{AlgorithmKind, InputSignal, System, Threads, Value};
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -118,7 +119,7 @@ pub fn initialize(system: &System, fmu_logging: bool) -> Result<Vec<Mutex<Instan
             .iter()
             .filter(|s| s.variable.instance == index)
         {
-            signal.apply_to(system.start_time, &mut instance)?;
+            apply_signal(signal, system.start_time, &mut instance)?;
         }
         instance.exit_initialization_mode()?;
         instances.push(Mutex::new(instance));
@@ -426,9 +427,27 @@ fn apply_signals(
     instances: &[Mutex<Instance>],
 ) -> Result<(), FmuError> {
     for signal in &system.signals {
-        signal.apply(time, instances)?;
+        apply_signal(
+            signal,
+            time,
+            &mut lock(&instances[signal.variable.instance]),
+        )?;
     }
     Ok(())
+}
+
+/// Sets `signal`'s input on `instance` (its own instance) to the value at `time` (s).
+fn apply_signal(signal: &InputSignal, time: f64, instance: &mut Instance) -> Result<(), FmuError> {
+    let value = signal.value_at(time);
+    let vr = [signal.variable.value_reference];
+    match signal.variable.kind {
+        BaseType::Real => instance.set_real(&vr, &[value]),
+        BaseType::Integer | BaseType::Enumeration => {
+            instance.set_integer(&vr, &[value.round() as i32])
+        }
+        BaseType::Boolean => instance.set_boolean(&vr, &[(value != 0.0) as i32]),
+        BaseType::String => unreachable!("String inputs are refused when the system is read"),
+    }
 }
 
 /// The largest mean time inside `fmi2DoStep` over the instances.

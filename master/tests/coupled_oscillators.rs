@@ -5,8 +5,9 @@
 
 mod common;
 
+use master::load::Overrides;
 use master::run::{RunOptions, run};
-use master::system::{AlgorithmKind, Overrides, System, Threads};
+use master::system::{AlgorithmKind, System, Threads};
 use nalgebra::{Matrix4, Vector4};
 
 const M1: f64 = 1.0;
