@@ -65,7 +65,7 @@ fn master_loop(
     steps: u64,
     make: WithAlgorithm<'_>,
 ) -> Result<(Duration, f64, f64)> {
-    let instances = master::run::initialize(system, false)?;
+    let instances = master::execution::initialize(system, false)?;
     let mut exchange = Exchange::new(system);
     exchange_all(&instances, &mut exchange)?;
     let elapsed = make(&instances, &mut |algorithm| {

@@ -1,14 +1,17 @@
 //! `cosim`, a headless FMI 2.0 Co-Simulation master: import any FMI 2.0 CS FMU
 //! ([`import`]), describe a system of coupled FMUs ([`system`]) in TOML or SSP ([`load`]),
-//! couple them at a
-//! fixed communication step with Jacobi or Gauss-Seidel ([`algorithm`]), and record the
-//! results ([`results`], [`run`]).
+//! execute it at fixed communication points ([`communication`], [`execution`]) with Jacobi
+//! or Gauss-Seidel ([`algorithm`]), and record the results through observers
+//! ([`observer`], [`results`]); [`run`] puts these together for `cosim run`, [`ssp`]
+//! exports a system as an SSP package, [`info`] describes FMUs and systems.
 
 pub mod algorithm;
 pub mod communication;
+pub mod execution;
 pub mod import;
 pub mod info;
 pub mod load;
+pub mod observer;
 pub mod results;
 pub mod run;
 pub mod ssp;

@@ -3,7 +3,7 @@
 //! with every name resolved against the FMUs' model descriptions.
 //!
 //! A [`System`] comes from a loader ([`crate::load`]: TOML system files, SSP packages, CSV
-//! input signals) and goes to the run ([`crate::run`]) and the SSP export
+//! input signals) and goes to the execution ([`crate::execution`]) and the SSP export
 //! ([`crate::ssp`]); it depends on neither.
 
 mod signal;
@@ -46,7 +46,7 @@ impl std::str::FromStr for AlgorithmKind {
 #[serde(rename_all = "lowercase")]
 pub enum Threads {
     /// Threads once the first steps show an FMU step is long enough to pay for the
-    /// hand-offs ([`crate::run::THREADS_PAY_OFF`]); otherwise one thread.
+    /// hand-offs ([`crate::execution::THREADS_PAY_OFF`]); otherwise one thread.
     Auto,
     /// Always one thread per FMU.
     Always,

@@ -1,0 +1,187 @@
+//! Executing a system: the instances, initialized and exchanged (`setup`), step from one
+//! communication point to the next with the system's coupling algorithm (`schedule`),
+//! CSV-driven inputs follow their signals (`signals`), and after every point the
+//! execution notifies its [`Observer`]s, which do all the I/O. As in libcosim, the
+//! algorithms only step and exchange.
+//!
+//! An execution runs one case: [`Execution::new`], [`Execution::run`] and
+//! [`Execution::finish`], with whatever observers the caller composes.
+
+mod schedule;
+mod setup;
+mod signals;
+
+use std::sync::Mutex;
+
+pub use schedule::THREADS_PAY_OFF;
+pub use setup::initialize;
+
+use crate::algorithm::{CouplingAlgorithm, Exchange, StepOutcome, lock};
+use crate::communication::{CommunicationPoints, communication_points};
+use crate::import::{FmuError, Instance};
+use crate::observer::{FmuTiming, Observer, Outcome, Point, Report, StopError};
+use crate::results::WriteError;
+use crate::system::System;
+
+/// A system being run: its initialized instances and where the run stands.
+pub struct Execution<'s> {
+    /// One per instance of the system, in its order.
+    instances: Vec<Mutex<Instance>>,
+    /// Everything else.
+    stepper: Stepper<'s>,
+}
+
+/// Where a run stands and how it moves on: everything of an execution but the instances,
+/// so worker threads can borrow those while the stepper advances.
+struct Stepper<'s> {
+    /// The system.
+    system: &'s System,
+    /// The data flow along the connections.
+    exchange: Exchange,
+    /// The communication steps still to take.
+    points: CommunicationPoints,
+    /// Communication steps taken (a step an FMU ended counts).
+    steps: u64,
+    /// Time of the last point the observers took (s).
+    time: f64,
+    /// Whether Jacobi steps on one thread per FMU.
+    threads: bool,
+}
+
+impl<'s> Execution<'s> {
+    /// Instantiates and initializes every instance of `system` and exchanges the first
+    /// values; the run stands at the start time.
+    pub fn new(system: &'s System, fmu_logging: bool) -> Result<Self, FmuError> {
+        let instances = initialize(system, fmu_logging)?;
+        let exchange = setup::initial_exchange(system, &instances)?;
+        Ok(Self {
+            instances,
+            stepper: Stepper {
+                system,
+                exchange,
+                points: communication_points(system.start_time, system.stop_time, system.step),
+                steps: 0,
+                time: system.start_time,
+                threads: false,
+            },
+        })
+    }
+
+    /// Runs to the stop time, or until an FMU ends the run, with the system's algorithm,
+    /// notifying `observer` of the start and of every communication point.
+    pub fn run(&mut self, observer: &mut dyn Observer) -> Result<Outcome, StopError> {
+        let instances = &self.instances[..];
+        observer.started(&self.stepper.point(self.stepper.time, instances))?;
+        schedule::run_to_end(&mut self.stepper, instances, observer)
+    }
+
+    /// Ends the run that ended with `result`: tells `observer` what it did, then calls
+    /// `fmi2Terminate` on every instance after a clean end (an FMU that asked to end is in
+    /// stepFailed, where that is legal too), on every instance but the failed one after an
+    /// FMU error (some write their own results then), and on none when a results file
+    /// could not be written. Returns the time each instance spent in `fmi2DoStep`.
+    pub fn finish(
+        &mut self,
+        result: &Result<Outcome, StopError>,
+        observer: &mut dyn Observer,
+    ) -> Result<Vec<FmuTiming>, WriteError> {
+        let timings = self.timings();
+        observer.finished(&Report {
+            result,
+            steps: self.stepper.steps,
+            end_time: self.stepper.time,
+            threads: self.stepper.threads,
+            timings: &timings,
+        })?;
+        let failed = match result {
+            Ok(_) => None,
+            Err(StopError::Fmu(error)) => Some(error.instance.as_str()),
+            Err(StopError::Write(_)) => return Ok(timings),
+        };
+        for instance in &self.instances {
+            let mut instance = lock(instance);
+            if Some(instance.name()) != failed {
+                if let Err(e) = instance.terminate() {
+                    log::warn!("{e}");
+                }
+            }
+        }
+        Ok(timings)
+    }
+
+    /// Communication steps taken (a step an FMU ended counts).
+    pub fn steps(&self) -> u64 {
+        self.stepper.steps
+    }
+
+    /// Time of the last communication point the observers took (s).
+    pub fn time(&self) -> f64 {
+        self.stepper.time
+    }
+
+    /// Time inside `fmi2DoStep` so far, per instance.
+    fn timings(&self) -> Vec<FmuTiming> {
+        self.instances
+            .iter()
+            .map(|i| {
+                let instance = lock(i);
+                let (do_step, calls) = instance.do_step_statistics();
+                FmuTiming {
+                    instance: instance.name().to_owned(),
+                    do_step,
+                    calls,
+                }
+            })
+            .collect()
+    }
+}
+
+impl Stepper<'_> {
+    /// The point at `time` (s) for the observers.
+    fn point<'i>(&self, time: f64, instances: &'i [Mutex<Instance>]) -> Point<'i> {
+        Point {
+            time,
+            steps: self.steps,
+            instances,
+        }
+    }
+
+    /// Takes up to `limit` steps with `algorithm`, notifying `observer` after each; `Some`
+    /// when the run ended (stop time or an FMU's request). The time moves on only once
+    /// every observer took the point, so it always names the last complete row.
+    fn advance(
+        &mut self,
+        instances: &[Mutex<Instance>],
+        algorithm: &mut dyn CouplingAlgorithm,
+        observer: &mut dyn Observer,
+        limit: u64,
+    ) -> Result<Option<Outcome>, StopError> {
+        for _ in 0..limit {
+            let Some((time, step)) = self.points.next() else {
+                return Ok(Some(Outcome::Completed));
+            };
+            let outcome = algorithm.step(instances, &mut self.exchange, time, step)?;
+            self.steps += 1;
+            match outcome {
+                StepOutcome::Complete => {
+                    signals::apply_all(&self.system.signals, time + step, instances)?;
+                    observer.step_completed(&self.point(time + step, instances))?;
+                    self.time = time + step;
+                }
+                StepOutcome::Terminated { instance, at } => {
+                    // The last point: the ending FMU at `at`, the others at `time + step`
+                    // (no point when the FMU could not advance at all).
+                    if at > self.time {
+                        observer.step_completed(&self.point(at, instances))?;
+                        self.time = at;
+                    }
+                    return Ok(Some(Outcome::Terminated {
+                        instance: lock(&instances[instance]).name().to_owned(),
+                        at,
+                    }));
+                }
+            }
+        }
+        Ok(None)
+    }
+}

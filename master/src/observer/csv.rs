@@ -1,0 +1,168 @@
+//! The CSV observer: one row per communication point, `time` (s) first, then one column
+//! per recorded variable, headed `instance.variable`. Rows are whole lines, so the file is
+//! complete up to the last row written when the run stops early.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use fmi2::model_description::BaseType;
+
+use super::{Observer, Point, Report, StopError};
+use crate::algorithm::lock;
+use crate::import::Instance;
+use crate::results::{CSV_FILE, WriteError, write_error};
+use crate::system::System;
+
+/// The recorded variables of one instance, by type, in the order of their columns.
+#[derive(Default)]
+struct InstanceColumns {
+    real: (Vec<u32>, Vec<usize>, Vec<f64>),
+    integer: (Vec<u32>, Vec<usize>, Vec<i32>),
+    boolean: (Vec<u32>, Vec<usize>, Vec<i32>),
+    string: (Vec<u32>, Vec<usize>),
+}
+
+/// Writes `results.csv`: the header when created, a row per communication point.
+pub struct Recorder {
+    path: PathBuf,
+    writer: BufWriter<File>,
+    columns: Vec<InstanceColumns>,
+    row: Vec<Cell>,
+}
+
+#[derive(Clone)]
+enum Cell {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+fn quote(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+impl Recorder {
+    /// Creates `dir/results.csv` with the header for `system.outputs`.
+    pub fn create(dir: &Path, system: &System) -> Result<Self, WriteError> {
+        let path = dir.join(CSV_FILE);
+        let file = File::create(&path).map_err(write_error(&path))?;
+        let mut writer = BufWriter::new(file);
+        let mut header = String::from("time");
+        let mut columns: Vec<InstanceColumns> = (0..system.instances.len())
+            .map(|_| InstanceColumns::default())
+            .collect();
+        for (column, output) in system.outputs.iter().enumerate() {
+            header.push(',');
+            header.push_str(&quote(&output.path));
+            let instance = &mut columns[output.instance];
+            let vr = output.value_reference;
+            match output.kind {
+                BaseType::Real => {
+                    instance.real.0.push(vr);
+                    instance.real.1.push(column);
+                    instance.real.2.push(0.0);
+                }
+                BaseType::Integer | BaseType::Enumeration => {
+                    instance.integer.0.push(vr);
+                    instance.integer.1.push(column);
+                    instance.integer.2.push(0);
+                }
+                BaseType::Boolean => {
+                    instance.boolean.0.push(vr);
+                    instance.boolean.1.push(column);
+                    instance.boolean.2.push(0);
+                }
+                BaseType::String => {
+                    instance.string.0.push(vr);
+                    instance.string.1.push(column);
+                }
+            }
+        }
+        writeln!(writer, "{header}").map_err(write_error(&path))?;
+        Ok(Self {
+            path,
+            writer,
+            columns,
+            row: vec![Cell::Real(0.0); system.outputs.len()],
+        })
+    }
+
+    /// The CSV file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Reads every recorded variable and writes the row for `time` (s).
+    pub fn record(&mut self, time: f64, instances: &[Mutex<Instance>]) -> Result<(), StopError> {
+        for (columns, instance) in self.columns.iter_mut().zip(instances) {
+            let instance = lock(instance);
+            let (vrs, cols, values) = &mut columns.real;
+            if !vrs.is_empty() {
+                instance.get_real(vrs, values)?;
+                for (&c, &v) in cols.iter().zip(values.iter()) {
+                    self.row[c] = Cell::Real(v);
+                }
+            }
+            let (vrs, cols, values) = &mut columns.integer;
+            if !vrs.is_empty() {
+                instance.get_integer(vrs, values)?;
+                for (&c, &v) in cols.iter().zip(values.iter()) {
+                    self.row[c] = Cell::Integer(v);
+                }
+            }
+            let (vrs, cols, values) = &mut columns.boolean;
+            if !vrs.is_empty() {
+                instance.get_boolean(vrs, values)?;
+                for (&c, &v) in cols.iter().zip(values.iter()) {
+                    self.row[c] = Cell::Boolean(v != 0);
+                }
+            }
+            let (vrs, cols) = &columns.string;
+            if !vrs.is_empty() {
+                for (&c, v) in cols.iter().zip(instance.get_string(vrs)?) {
+                    self.row[c] = Cell::String(v);
+                }
+            }
+        }
+        let io = write_error(&self.path);
+        write!(self.writer, "{time}").map_err(&io)?;
+        for cell in &self.row {
+            match cell {
+                Cell::Real(v) => write!(self.writer, ",{v}"),
+                Cell::Integer(v) => write!(self.writer, ",{v}"),
+                Cell::Boolean(v) => write!(self.writer, ",{}", *v as u8),
+                Cell::String(v) => write!(self.writer, ",{}", quote(v)),
+            }
+            .map_err(&io)?;
+        }
+        writeln!(self.writer).map_err(&io)?;
+        Ok(())
+    }
+
+    /// Flushes everything written so far to the file.
+    pub fn flush(&mut self) -> Result<(), WriteError> {
+        let io = write_error(&self.path);
+        self.writer.flush().map_err(io)
+    }
+}
+
+impl Observer for Recorder {
+    fn started(&mut self, point: &Point<'_>) -> Result<(), StopError> {
+        self.record(point.time, point.instances)
+    }
+
+    fn step_completed(&mut self, point: &Point<'_>) -> Result<(), StopError> {
+        self.record(point.time, point.instances)
+    }
+
+    fn finished(&mut self, _: &Report<'_>) -> Result<(), WriteError> {
+        self.flush()
+    }
+}
