@@ -19,7 +19,8 @@ use master::algorithm::{
     CouplingAlgorithm, Exchange, GaussSeidel, Jacobi, ParallelJacobi, StepPool, exchange_all, lock,
 };
 use master::import::{Fmu, Instance};
-use master::system::{Overrides, System};
+use master::load::Overrides;
+use master::system::System;
 
 const STEP: f64 = 1e-5;
 const KC: f64 = 5.0;
@@ -64,7 +65,7 @@ fn master_loop(
     steps: u64,
     make: WithAlgorithm<'_>,
 ) -> Result<(Duration, f64, f64)> {
-    let instances = master::run::initialize(system, false)?;
+    let instances = master::execution::initialize(system, false)?;
     let mut exchange = Exchange::new(system);
     exchange_all(&instances, &mut exchange)?;
     let elapsed = make(&instances, &mut |algorithm| {
