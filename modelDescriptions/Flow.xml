@@ -48,16 +48,16 @@
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="density" valueReference="1" description="Air density" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0" start="1.225"/>
+      <Real unit="kg/m3" min="5e-324" start="1.225"/>
     </ScalarVariable>
     <ScalarVariable name="viscosity" valueReference="2" description="Kinematic viscosity of the air" causality="parameter" variability="fixed">
-      <Real unit="m2/s" min="0" start="0.000015"/>
+      <Real unit="m2/s" min="5e-324" start="0.000015"/>
     </ScalarVariable>
     <ScalarVariable name="span" valueReference="3" description="Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)" causality="parameter" variability="fixed">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="mach_limit" valueReference="4" description="Lattice Mach number of the fastest free stream; sets the lattice time step" causality="parameter" variability="fixed">
-      <Real min="0" max="0.3" start="0.1"/>
+      <Real min="5e-324" max="0.3" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="max_speed" valueReference="5" description="Fastest free-stream speed of the run (0: the initial speed input)" causality="parameter" variability="fixed">
       <Real unit="m/s" min="0" start="0"/>
@@ -90,10 +90,10 @@
       <Real unit="m" min="0" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="cg_to_front_axle" valueReference="15" description="Car: distance of the centre of gravity behind the front axle, as the Vehicle FMU's parameter (the moment reference)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0" start="1.0428"/>
+      <Real unit="m" min="5e-324" start="1.0428"/>
     </ScalarVariable>
     <ScalarVariable name="cg_height" valueReference="16" description="Car: height of the centre of gravity above the road, as the Vehicle FMU's parameter" causality="parameter" variability="fixed">
-      <Real unit="m" min="0" start="0.48"/>
+      <Real unit="m" min="5e-324" start="0.48"/>
     </ScalarVariable>
     <ScalarVariable name="refinement_levels" valueReference="0" description="Levels of the configuration's refined boxes used, each halving the grid spacing inside them (-1: the configuration's default; 0: a uniform grid at resolution)" causality="parameter" variability="fixed">
       <Integer min="-1" max="6" start="-1"/>

@@ -25,16 +25,6 @@ impl FlowParameters {
     /// checks what depends on several values or on the configuration.
     pub fn settings(&self, k: &Kinematics, resources: &Path) -> Result<FlowSettings, SlaveError> {
         let configuration = self.configuration()?;
-        for (name, value) in [
-            ("cg_to_front_axle", self.cg_to_front_axle),
-            ("cg_height", self.cg_height),
-        ] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(SlaveError::new(format!(
-                    "{name} = {value} m is invalid: must be positive"
-                )));
-            }
-        }
         let cg = (-self.cg_to_front_axle, self.cg_height);
         let mut geometry = configuration
             .geometry(resources, cg)

@@ -110,12 +110,12 @@ pub(crate) const VARIABLES: &[V] = &[
     V::real_parameter("density", vr::DENSITY, |s| s.params.density, |s, v| s.params.density = v)
         .describe("Air density")
         .unit("kg/m3")
-        .min(0.0)
+        .greater_than(0.0)
         .start(start::DENSITY),
     V::real_parameter("viscosity", vr::VISCOSITY, |s| s.params.viscosity, |s, v| s.params.viscosity = v)
         .describe("Kinematic viscosity of the air")
         .unit("m2/s")
-        .min(0.0)
+        .greater_than(0.0)
         .start(start::VISCOSITY),
     V::real_parameter("span", vr::SPAN, |s| s.params.span, |s, v| s.params.span = v)
         .describe("Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)")
@@ -124,7 +124,7 @@ pub(crate) const VARIABLES: &[V] = &[
         .start(start::SPAN),
     V::real_parameter("mach_limit", vr::MACH_LIMIT, |s| s.params.mach_limit, |s, v| s.params.mach_limit = v)
         .describe("Lattice Mach number of the fastest free stream; sets the lattice time step")
-        .min(0.0)
+        .greater_than(0.0)
         .max(MAX_MACH_LIMIT)
         .start(start::MACH_LIMIT),
     V::real_parameter("max_speed", vr::MAX_SPEED, |s| s.params.max_speed, |s, v| s.params.max_speed = v)
@@ -176,12 +176,12 @@ pub(crate) const VARIABLES: &[V] = &[
     V::real_parameter("cg_to_front_axle", vr::CG_TO_FRONT_AXLE, |s| s.params.cg_to_front_axle, |s, v| s.params.cg_to_front_axle = v)
         .describe("Car: distance of the centre of gravity behind the front axle, as the Vehicle FMU's parameter (the moment reference)")
         .unit("m")
-        .min(0.0)
+        .greater_than(0.0)
         .start(start::CG_TO_FRONT_AXLE),
     V::real_parameter("cg_height", vr::CG_HEIGHT, |s| s.params.cg_height, |s, v| s.params.cg_height = v)
         .describe("Car: height of the centre of gravity above the road, as the Vehicle FMU's parameter")
         .unit("m")
-        .min(0.0)
+        .greater_than(0.0)
         .start(start::CG_HEIGHT),
     V::integer_parameter("refinement_levels", vr::REFINEMENT_LEVELS, |s| s.params.refinement_levels, |s, v| s.params.refinement_levels = v)
         .describe("Levels of the configuration's refined boxes used, each halving the grid spacing inside them (-1: the configuration's default; 0: a uniform grid at resolution)")

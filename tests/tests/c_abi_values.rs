@@ -2,7 +2,7 @@
 //! NULL arrays, unknown value references, non-finite and out-of-range values, variables that
 //! may not be set in the current state. A refused call changes nothing.
 
-use e2e::artifacts::{fault_injector_fmu, oscillator_fmu};
+use e2e::artifacts::{fault_injector_fmu, oscillator_fmu, vehicle_fmu};
 use e2e::fmu::LoadedFmu;
 use e2e::host::instantiate;
 use fmi2::ffi::*;
@@ -173,14 +173,33 @@ fn out_of_range_integers_and_enumeration_items_are_refused() {
 }
 
 #[test]
-fn an_invalid_parameter_fails_initialization_with_its_name() {
+fn a_parameter_outside_its_declared_range_is_refused_when_set_with_its_name() {
     let fmu = LoadedFmu::load(&oscillator_fmu());
     let instance = instantiate(&fmu, "massless");
-    instance.set_reals(&[("m", 0.0)]);
+    // The mass must be positive: the variable declares the smallest f64 above 0 as its min.
+    assert_eq!(instance.set_real(&[fmu.vr("m")], &[0.0]), fmi2Status::ERROR);
+    assert!(
+        instance.logged("variable \"m\": value 0 is outside [5e-324, inf]"),
+        "{:#?}",
+        instance.log.records()
+    );
+}
+
+#[test]
+fn an_invalid_parameter_fails_initialization_with_its_name() {
+    // Each value is in its declared range, but together they put the centre of gravity
+    // behind the rear axle, which only initialization can tell.
+    let fmu = LoadedFmu::load(&vehicle_fmu());
+    let instance = instantiate(&fmu, "tail-heavy");
+    instance.set_reals(&[("cg_to_front_axle", 3.0)]);
     assert_eq!(instance.setup(0.0, None), fmi2Status::OK);
     assert_eq!(instance.enter_initialization(), fmi2Status::OK);
     assert_eq!(instance.exit_initialization(), fmi2Status::ERROR);
-    assert!(instance.logged("mass"), "{:#?}", instance.log.records());
+    assert!(
+        instance.logged("cg_to_front_axle"),
+        "{:#?}",
+        instance.log.records()
+    );
     // The instance is now in the error state: only reset, free, getters and states remain.
     assert_eq!(instance.do_step(0.0, 0.1), fmi2Status::ERROR);
     assert_eq!(instance.reset(), fmi2Status::OK);

@@ -29,7 +29,8 @@
 //!
 //! Initialization may still fail at a bound for another variable's sake (a wheelbase at
 //! its minimum no longer holds the centre of gravity at its start value between the
-//! axles); a refusal that does not name the variable is not counted against its range.
+//! axles); a refusal at initialization counts against the range of the variable it names
+//! first, the one a message about a relation between variables puts at fault.
 //! Each declared bound costs one initialization of the model.
 //!
 //! Not behind a feature: everything here is generic over the slave type, so none of it
@@ -272,7 +273,9 @@ fn range_findings<S: Slave>(variable: &'static Variable<S>, found: &mut Vec<Find
         }
         let refusal = match Probe::<S>::try_value(variable, &at) {
             Outcome::RefusedBySet(message) => Some(message),
-            Outcome::RefusedAtInitialization(message) if names(&message, name) => Some(message),
+            Outcome::RefusedAtInitialization(message) if blames::<S>(&message, name) => {
+                Some(message)
+            }
             _ => None,
         };
         if let Some(message) = refusal {
@@ -286,19 +289,55 @@ fn range_findings<S: Slave>(variable: &'static Variable<S>, found: &mut Vec<Find
     }
 }
 
-/// Whether `message` names the variable `name` as a whole word (not inside another name).
-fn names(message: &str, name: &str) -> bool {
+/// Whether the first variable of `S` that `message` names is `name`: a message about a
+/// relation between variables names the one at fault first ("max_speed = 0 is invalid: ...
+/// set max_speed or a positive initial speed" is about `max_speed`, not `speed`).
+fn blames<S: Slave>(message: &str, name: &str) -> bool {
+    first_named(message, S::VARIABLES.iter().map(|v| v.name)) == Some(name)
+}
+
+/// Of `names`, the one `message` names first as a whole word (the longest where two start
+/// at the same place).
+fn first_named<'n>(message: &str, names: impl Iterator<Item = &'n str>) -> Option<&'n str> {
+    names
+        .filter_map(|name| Some((whole_word_positions(message, name).next()?, name)))
+        .min_by_key(|&(at, name)| (at, std::cmp::Reverse(name.len())))
+        .map(|(_, name)| name)
+}
+
+/// Where `name` stands in `message` as a whole word (not inside another name).
+fn whole_word_positions<'m>(message: &'m str, name: &'m str) -> impl Iterator<Item = usize> + 'm {
     let is_name_char = |c: char| c.is_alphanumeric() || c == '_';
-    message.match_indices(name).any(|(at, _)| {
+    message.match_indices(name).filter_map(move |(at, _)| {
         let before = message[..at].chars().next_back();
         let after = message[at + name.len()..].chars().next();
-        !before.is_some_and(is_name_char) && !after.is_some_and(is_name_char)
+        (!before.is_some_and(is_name_char) && !after.is_some_and(is_name_char)).then_some(at)
     })
+}
+
+/// Whether `message` names the variable `name` as a whole word (not inside another name).
+fn names(message: &str, name: &str) -> bool {
+    whole_word_positions(message, name).next().is_some()
 }
 
 #[cfg(test)]
 mod tests {
-    use super::names;
+    use super::{first_named, names};
+
+    #[test]
+    fn a_refusal_blames_the_variable_it_names_first() {
+        let names = ["speed", "max_speed", "density"];
+        let relation = "max_speed = 0 m/s is invalid: set max_speed or a positive initial speed";
+        assert_eq!(first_named(relation, names.into_iter()), Some("max_speed"));
+        assert_eq!(
+            first_named("density = 0 kg/m3 is invalid", names.into_iter()),
+            Some("density")
+        );
+        assert_eq!(
+            first_named("the grid is too small", names.into_iter()),
+            None
+        );
+    }
 
     #[test]
     fn a_name_counts_only_as_a_whole_word() {
