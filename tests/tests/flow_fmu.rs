@@ -415,7 +415,13 @@ fn refinement_levels_out_of_range_are_named() {
     let instance = coarse(&fmu, "too-deep");
     assert_eq!(
         instance.set_integer(&[REFINEMENT_LEVELS], &[9]),
-        fmi2Status::OK
+        fmi2Status::ERROR
     );
-    assert_initialization_fails(&instance, "refinement_levels = 9 is invalid");
+    assert!(
+        instance
+            .log
+            .contains("variable \"refinement_levels\": value 9 is outside [-1, 6]"),
+        "{:#?}",
+        instance.log.records()
+    );
 }

@@ -1,8 +1,9 @@
 //! The car's flow through the study's whole emergency stop on the default grid, driven by the
 //! prescribed input history of [`flow_solver::prescribed_stop`] (the wing swinging to 50
-//! degrees, the body diving): the flow stays finite, and the loads jump from one
-//! communication step to the next no more than the developed flow at full speed already
-//! does with the wing held at 0 or 50 degrees. Nodes that the moving parts cover and
+//! degrees, the body diving): the flow stays finite, the held flows' drag is flow-grid's, the
+//! stop's drag follows the dynamic pressure with the held flows' drag areas, and the loads
+//! jump from one communication step to the next no more than the developed flow at full
+//! speed already does with the wing held at 0 or 50 degrees. Nodes that the moving parts cover and
 //! uncover would show as jumps on top of those.
 
 use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
@@ -14,6 +15,13 @@ use flow_solver::simulation::{FlowSettings, FlowSimulation, PartLoads};
 const STEP: f64 = 0.005;
 /// How much larger a jump in the stop may be than the largest of the held flows.
 const ALLOWANCE: f64 = 1.5;
+/// The 2D drag area D'/q (m) of the developed flow on this grid at the study's speed, wing at
+/// 0 and at 50 degrees: `cargo xtask flow-grid`'s 3 s means (`docs/study.md#grid`).
+const FLOW_GRID_DRAG_AREA: [f64; 2] = [1.138, 1.569];
+/// How far the drag areas here may lie from those: flow-grid's 0.5 s means scatter by about
+/// 5 % and its grids by 4-8 %, and the held flows here are 1 s means after a shorter
+/// development; a wrong force scale or sign lies far outside.
+const TOLERANCE: f64 = 0.3;
 const NAMES: [&str; 4] = ["Fx", "Fz", "Fx_wing", "Fz_wing"];
 
 fn picked(loads: &PartLoads) -> [f64; 4] {
@@ -53,27 +61,41 @@ fn a_whole_stop_with_the_wing_swinging_stays_finite_without_load_spikes() {
         wing_angle: 50f64.to_radians(),
         ..prescribed_stop(0.0, STEP)
     };
+    let density = settings.density;
+    let full_speed_q = 0.5 * density * SPEED * SPEED;
+    let mean_drag_area = |history: &[[f64; 4]]| {
+        -history.iter().map(|loads| loads[0]).sum::<f64>() / (history.len() as f64 * full_speed_q)
+    };
     let mut flow = FlowSimulation::new(settings.clone(), air_brake, 0.0).unwrap();
     flow.warm_up(&air_brake, 0.7).unwrap();
-    let held_air_brake = largest_jumps(&held(&mut flow, &air_brake, 1.0));
+    let history = held(&mut flow, &air_brake, 1.0);
+    let (held_air_brake, air_brake_area) = (largest_jumps(&history), mean_drag_area(&history));
     // The stop, from the developed flow with the wing at 0 degrees held for a second.
     let start = prescribed_stop(0.0, STEP);
     let mut flow = FlowSimulation::new(settings, start, 0.0).unwrap();
     flow.warm_up(&start, 1.0).unwrap();
-    let held_zero = largest_jumps(&held(&mut flow, &start, 1.0));
+    let history = held(&mut flow, &start, 1.0);
+    let (held_zero, zero_area) = (largest_jumps(&history), mean_drag_area(&history));
     let began = flow.time();
     let mut stop = Vec::new();
+    // The stop's drag impulse (N s/m) without the Froude-Krylov force of the decelerating
+    // frame (-rho A a per metre, forward while braking), and the time integral of q (Pa s).
+    let displaced = density * car.profile_area();
+    let (mut drag_impulse, mut q_integral) = (0.0, 0.0);
     for n in 0.. {
         let t = n as f64 * STEP;
         let k = prescribed_stop(t, STEP);
         flow.advance(&k, began + t, STEP).unwrap();
         let loads = picked(&flow.loads());
         assert!(loads.iter().all(|l| l.is_finite()), "t = {t} s: {loads:?}");
+        drag_impulse += (-loads[0] - displaced * k.accel) * STEP;
+        q_integral += 0.5 * density * k.speed * k.speed * STEP;
         stop.push(loads);
         if k.speed == 0.0 {
             break;
         }
     }
+    let stop_area = drag_impulse / q_integral;
     let in_stop = largest_jumps(&stop);
     println!(
         "a {:.2} s stop, {} communication steps: largest step-to-step jumps (N/m), stop / held at 0 deg / held at 50 deg:",
@@ -86,6 +108,26 @@ fn a_whole_stop_with_the_wing_swinging_stays_finite_without_load_spikes() {
             in_stop[i], held_zero[i], held_air_brake[i]
         );
     }
+    println!(
+        "drag area D'/q (m): held at 0 deg {zero_area:.3}, at 50 deg {air_brake_area:.3} (flow-grid: {FLOW_GRID_DRAG_AREA:?}); the stop's drag impulse over the integral of q {stop_area:.3}"
+    );
+    for (area, reference, wing) in [
+        (zero_area, FLOW_GRID_DRAG_AREA[0], 0),
+        (air_brake_area, FLOW_GRID_DRAG_AREA[1], 50),
+    ] {
+        assert!(
+            (area / reference - 1.0).abs() <= TOLERANCE,
+            "held at {wing} degrees: D'/q {area:.3} m, more than {TOLERANCE} off flow-grid's {reference}"
+        );
+    }
+    let range = (
+        (1.0 - TOLERANCE) * zero_area,
+        (1.0 + TOLERANCE) * air_brake_area,
+    );
+    assert!(
+        (range.0..=range.1).contains(&stop_area),
+        "the stop's drag follows q with D'/q {stop_area:.3} m, outside the held flows' {range:?}"
+    );
     for (i, name) in NAMES.iter().enumerate() {
         let bound = ALLOWANCE * held_zero[i].max(held_air_brake[i]);
         assert!(

@@ -6,6 +6,7 @@ use flow_solver::geometry::car::{CarDesign, source_resources};
 use flow_solver::geometry::{Configuration, Geometry};
 use flow_solver::kinematics::Kinematics;
 use flow_solver::lattice::Cell;
+use flow_solver::simulation::settings::SEA_LEVEL_DENSITY;
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 /// The study's initial speed (m/s).
@@ -161,16 +162,41 @@ fn cruising_loads(wing_deg: f64) -> flow_solver::simulation::PartLoads {
     flow.loads()
 }
 
+/// The range of the 2D drag area D'/q (m) after 0.3 s: `cargo xtask flow-grid` measures 1.18 m
+/// (wing at 0) and 1.62 m (at 50 degrees) in the developed flow on this grid
+/// (`docs/study.md#grid`); the flow 0.3 s after an impulsive start is not developed, so the
+/// range is twice as wide on either side.
+const DRAG_AREA: (f64, f64) = (0.55, 3.2);
+
 #[test]
 fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
-    for wing_deg in [0.0, 50.0] {
+    let q = 0.5 * SEA_LEVEL_DENSITY * SPEED * SPEED;
+    let mut wing_drag = [0.0; 2];
+    for (i, wing_deg) in [0.0, 50.0].into_iter().enumerate() {
         let loads = cruising_loads(wing_deg);
+        let drag_area = -loads.total().fx / q;
         println!(
-            "car at 40.31 m/s, 85 mm base grid refined 3 times, wing at {wing_deg} degrees, per metre: {loads:?}"
+            "car at 40.31 m/s, 85 mm base grid refined 3 times, wing at {wing_deg} degrees, per metre: {loads:?}; D'/q {drag_area:.3} m"
         );
-        assert!(loads.total().fx < 0.0 && loads.body.fx < 0.0, "{loads:?}");
-        assert!(loads.wing.is_finite(), "{loads:?}");
+        assert!(loads.body.fx < 0.0, "the body makes drag: {loads:?}");
+        assert!(
+            (DRAG_AREA.0..=DRAG_AREA.1).contains(&drag_area),
+            "wing at {wing_deg} degrees: D'/q {drag_area:.3} m, outside {DRAG_AREA:?}"
+        );
+        wing_drag[i] = -loads.wing.fx;
     }
+    // The air brake: past stall at 50 degrees the section drags like an inclined plate (a
+    // drag coefficient on the chord near 1, Hoerner 1965, ch. 3); a tenth of that is the floor.
+    let (lowest, highest) = (car().wing.iter()).fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(p.0), hi.max(p.0))
+    });
+    let chord = highest - lowest;
+    let added = wing_drag[1] - wing_drag[0];
+    assert!(
+        added > 0.1 * q * chord,
+        "the wing at 50 degrees adds {added:.1} N/m of drag, less than 0.1 q c = {:.1}",
+        0.1 * q * chord
+    );
     assert_eq!("car".parse::<Configuration>(), Ok(Configuration::Car));
 }
 
