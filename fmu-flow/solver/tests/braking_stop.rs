@@ -119,10 +119,7 @@ fn a_whole_stop_with_the_wing_swinging_stays_finite_without_load_spikes() {
     // coefficient on the chord near 1 (Hoerner 1965, ch. 3); a tenth of that is the floor. The
     // held air brake has developed for only 0.7 s, so flow-grid's developed mean is no
     // reference for it.
-    let chord = {
-        let xs = car.wing.iter().map(|p| p.0);
-        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
-    };
+    let chord = car.wing_chord();
     assert!(
         air_brake_area - zero_area > 0.1 * chord,
         "the air brake adds {:.3} m of drag area, less than 0.1 c = {:.3} m",

@@ -191,10 +191,7 @@ fn the_car_makes_drag_with_the_wing_at_zero_and_in_the_air_brake_position() {
     // the body's; a tenth of the plate's is the floor. (After 0.3 s the wing itself still sits
     // in the recirculation behind the roof and may report a forward force; the developed
     // figures are flow-grid's.)
-    let (lowest, highest) = (car().wing.iter()).fold((f64::MAX, f64::MIN), |(lo, hi), p| {
-        (lo.min(p.0), hi.max(p.0))
-    });
-    let chord = highest - lowest;
+    let chord = car().wing_chord();
     let added = drag_areas[1] - drag_areas[0];
     assert!(
         added > 0.1 * chord,

@@ -180,6 +180,12 @@ impl CarDesign {
         }
     }
 
+    /// The wing's chord (m): the extent of its section along x at its zero position.
+    pub fn wing_chord(&self) -> f64 {
+        let xs = self.wing.iter().map(|p| p.0);
+        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
+    }
+
     /// The area of the profile (body and wing, m^2): the air it displaces per metre.
     pub fn profile_area(&self) -> f64 {
         polygon_area(&self.body).abs() + polygon_area(&self.wing).abs()
