@@ -21,7 +21,6 @@ use std::str::FromStr;
 
 use flow_solver::geometry;
 use flow_solver::kinematics::Kinematics;
-use flow_solver::quasi_steady::QuasiSteady;
 use flow_solver::simulation::{Loads, PartLoads};
 use fmi2::{
     DefaultExperimentInfo, InstantiateContext, Logger, ModelInfo, Slave, SlaveError, StepOutcome,
@@ -31,6 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use cfd::CfdFlow;
 use parameters::{FlowParameters, start};
+use quasi_steady::QuasiSteadyModel;
 
 /// How the loads are found, as the `model` parameter names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,7 +61,7 @@ pub enum Aerodynamics {
     /// The flow solved.
     Cfd(CfdFlow),
     /// The coefficient map.
-    QuasiSteady(QuasiSteady),
+    QuasiSteady(QuasiSteadyModel),
 }
 
 impl Aerodynamics {

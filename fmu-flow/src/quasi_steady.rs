@@ -1,13 +1,46 @@
-//! The `quasi-steady` model: the loads from the configuration's coefficient map (steady CFD
-//! over wing angle, pitch and heave) times the dynamic pressure, with no flow solved.
+//! The `quasi-steady` model: the loads from the configuration's coefficient map (steady CFD)
+//! times the dynamic pressure, with no flow solved. The car's map runs over wing angle, pitch
+//! and heave ([`flow_solver::quasi_steady`]); the beam's over the angle of its relative wind,
+//! atan(heave_rate / speed) ([`flow_solver::quasi_steady::section`]).
 
 use std::path::Path;
 
+use flow_solver::geometry::Configuration;
 use flow_solver::kinematics::Kinematics;
+use flow_solver::quasi_steady::section::{SectionMap, SectionQuasiSteady};
 use flow_solver::quasi_steady::{self, CoefficientMap, QuasiSteady};
+use flow_solver::simulation::PartLoads;
 use fmi2::{Logger, SlaveError};
+use serde::{Deserialize, Serialize};
 
 use crate::parameters::FlowParameters;
+
+/// A running quasi-steady model, of the configuration's kind of map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum QuasiSteadyModel {
+    /// The car: wing angle x pitch x heave.
+    Car(QuasiSteady),
+    /// The beam: a section's Cy and Cx over the angle of its relative wind.
+    Section(SectionQuasiSteady),
+}
+
+impl QuasiSteadyModel {
+    /// A communication step of `step` s from inputs `k`.
+    pub fn advance(&mut self, k: &Kinematics, step: f64) {
+        match self {
+            QuasiSteadyModel::Car(model) => model.advance(k, step),
+            QuasiSteadyModel::Section(model) => model.advance(k, step),
+        }
+    }
+
+    /// The loads of the last step (N, N m).
+    pub fn loads(&self) -> PartLoads {
+        match self {
+            QuasiSteadyModel::Car(model) => model.loads(),
+            QuasiSteadyModel::Section(model) => model.loads(),
+        }
+    }
+}
 
 /// The quasi-steady model of the parameters' configuration at the initial `inputs`, its map
 /// read from `resources/maps/`.
@@ -16,47 +49,86 @@ pub fn initialize(
     inputs: &Kinematics,
     resources: &Path,
     log: &Logger,
-) -> Result<QuasiSteady, SlaveError> {
+) -> Result<QuasiSteadyModel, SlaveError> {
     let configuration = params.configuration()?;
     let file = quasi_steady::map_path(resources, &params.configuration);
     if !file.is_file() {
         return Err(SlaveError::new(format!(
-            "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map builds the car's)",
+            "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map --configuration {} builds it)",
             params.configuration,
-            file.display()
-        )));
-    }
-    let map = CoefficientMap::load(&file).map_err(|e| SlaveError::new(e.to_string()))?;
-    if map.configuration != params.configuration {
-        return Err(SlaveError::new(format!(
-            "quasi-steady map {} is of configuration {}, not {}",
             file.display(),
-            map.configuration,
             params.configuration
         )));
     }
-    log.event(&format!(
-        "quasi-steady {} configuration: {} map points (wing angle x pitch x heave), measured by CFD at {} m/s on a {} m grid refined {} times",
-        params.configuration,
-        map.len(),
-        map.speed,
-        map.resolution,
-        map.refinement_levels
-    ));
     if !params.output_dir.is_empty() {
         log.warning("model = quasi-steady solves no flow: output_dir gets no pictures");
     }
-    let span = match map.effective_width {
-        Some(width) if params.span == 0.0 => {
-            log.event(&format!(
-                "quasi-steady loads over the map's own effective width, {width} m"
-            ));
-            width
-        }
-        _ if params.span == 0.0 => configuration
+    let default_span = || {
+        configuration
             .default_span(resources)
-            .map_err(|e| SlaveError::new(e.to_string()))?,
-        _ => params.span,
+            .map_err(|e| SlaveError::new(e.to_string()))
     };
-    Ok(QuasiSteady::new(map, params.density, span, inputs))
+    let wrong_configuration = |found: &str| {
+        SlaveError::new(format!(
+            "quasi-steady map {} is of configuration {found}, not {}",
+            file.display(),
+            params.configuration
+        ))
+    };
+    match configuration {
+        Configuration::Beam => {
+            let map = SectionMap::load(&file).map_err(|e| SlaveError::new(e.to_string()))?;
+            if map.configuration != params.configuration {
+                return Err(wrong_configuration(&map.configuration));
+            }
+            log.event(&format!(
+                "quasi-steady beam: Cy and Cx at {} angles of attack to {:.1} degrees, measured by CFD at {} m/s on a {} m grid with {} inflow turbulence",
+                map.angle.len(),
+                map.angle.last().copied().unwrap_or(0.0).to_degrees(),
+                map.speed,
+                map.resolution,
+                map.turbulence_intensity
+            ));
+            let span = if params.span == 0.0 {
+                default_span()?
+            } else {
+                params.span
+            };
+            Ok(QuasiSteadyModel::Section(SectionQuasiSteady::new(
+                map,
+                params.density,
+                span,
+                inputs,
+            )))
+        }
+        Configuration::Car => {
+            let map = CoefficientMap::load(&file).map_err(|e| SlaveError::new(e.to_string()))?;
+            if map.configuration != params.configuration {
+                return Err(wrong_configuration(&map.configuration));
+            }
+            log.event(&format!(
+                "quasi-steady car: {} map points (wing angle x pitch x heave), measured by CFD at {} m/s on a {} m grid refined {} times",
+                map.len(),
+                map.speed,
+                map.resolution,
+                map.refinement_levels
+            ));
+            let span = match map.effective_width {
+                Some(width) if params.span == 0.0 => {
+                    log.event(&format!(
+                        "quasi-steady loads over the map's own effective width, {width} m"
+                    ));
+                    width
+                }
+                _ if params.span == 0.0 => default_span()?,
+                _ => params.span,
+            };
+            Ok(QuasiSteadyModel::Car(QuasiSteady::new(
+                map,
+                params.density,
+                span,
+                inputs,
+            )))
+        }
+    }
 }

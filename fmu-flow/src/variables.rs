@@ -191,7 +191,7 @@ pub(crate) const VARIABLES: &[V] = &[
         .describe("Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)")
         .start_string(start::CONFIGURATION),
     V::string_parameter("model", vr::MODEL, |s| &s.params.model, |s, v| s.params.model = v.to_owned())
-        .describe("Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients over wing angle, pitch and heave from resources/maps/, times the dynamic pressure)")
+        .describe("Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients from resources/maps/ times the dynamic pressure: the car over wing angle, pitch and heave, the beam over the angle atan(heave_rate / speed) of its relative wind)")
         .start_string(start::MODEL),
     V::string_parameter("cache_dir", vr::CACHE_DIR, |s| &s.params.cache_dir, |s, v| s.params.cache_dir = v.to_owned())
         .describe("Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)")

@@ -27,7 +27,7 @@
 //!   grids, and the 2D drag area behind the default effective width;
 //! - `flow-braking [dx] [s]`: the car's flow through a whole stop with a prescribed speed
 //!   history, moving body and wing: wall time, finiteness and step-to-step jumps;
-//! - `flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
+//! - `flow-map [--configuration car|beam] [options]`: a configuration's quasi-steady
 //!   coefficient map from steady CFD runs, into the Flow FMU's resources.
 
 #![forbid(unsafe_code)]

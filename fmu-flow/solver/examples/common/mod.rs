@@ -26,3 +26,15 @@ pub fn option(args: &[String], name: &str, default: f64, zero_allowed: bool) -> 
     }
     Ok(value)
 }
+
+/// The text of option `name` in `args` (`--name value`), or `None` when it is not given; the
+/// error names an option given without a value.
+pub fn text<'a>(args: &'a [String], name: &str) -> Result<Option<&'a str>> {
+    let Some(i) = args.iter().position(|a| a == name) else {
+        return Ok(None);
+    };
+    match args.get(i + 1) {
+        Some(value) => Ok(Some(value)),
+        None => bail!("{name} needs a value"),
+    }
+}

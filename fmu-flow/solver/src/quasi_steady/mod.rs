@@ -11,6 +11,11 @@
 //! ([`measure_point`]) and stores it as `resources/maps/<configuration>-quasi-steady.json`.
 //! Between grid points the coefficients are interpolated multilinearly; outside the grid they
 //! are held at its edge.
+//!
+//! The beam's model, a section's Cy and Cx over the angle of its relative wind, is
+//! [`section`].
+
+pub mod section;
 
 use std::path::{Path, PathBuf};
 
@@ -92,7 +97,7 @@ pub struct CoefficientMap {
 }
 
 /// Index and weight of the upper neighbour of `x` on an increasing `axis`, held at its ends.
-fn bracket(axis: &[f64], x: f64) -> (usize, f64) {
+pub(crate) fn bracket(axis: &[f64], x: f64) -> (usize, f64) {
     if axis.len() < 2 || x <= axis[0] {
         return (0, 0.0);
     }

@@ -1,18 +1,13 @@
-//! `cargo xtask flow-map [--resolution DX] [--develop S] [--average S]`: the car's quasi-steady
-//! coefficient map, from steady CFD runs of the car configuration at the study's initial speed
+//! The car's map: steady CFD runs of the car configuration at the study's initial speed
 //! (40.31 m/s) on a grid of wing angle x pitch x heave that covers the braking runs (wing
 //! 0 to 50 degrees; pitch 0 to 0.03 rad nose-down, heave -15 mm to 0, which the coupled stop
 //! reaches). Each point develops from uniform flow for `--develop` s (default 1.5) and
 //! averages its loads over `--average` s (default 2.0) on the car's default grid, unless
-//! `--resolution` says otherwise. Writes `fmu-flow/resources/maps/car-quasi-steady.json`,
-//! which the Flow FMU packs and reads with `model = quasi-steady`.
-
-mod common;
+//! `--resolution` says otherwise. Writes `fmu-flow/resources/maps/car-quasi-steady.json`.
 
 use std::time::Instant;
 
-use anyhow::{Result, bail};
-use common::option;
+use anyhow::Result;
 use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
 use flow_solver::kinematics::Kinematics;
 use flow_solver::quasi_steady::{
@@ -21,21 +16,19 @@ use flow_solver::quasi_steady::{
 };
 use flow_solver::simulation::FlowSettings;
 
+use crate::common::option;
+
+/// The options this map takes.
+pub const OPTIONS: [&str; 3] = ["--resolution", "--develop", "--average"];
+
 const SPEED: f64 = 40.31;
 const STEP: f64 = 0.005;
 
-fn main() -> Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if let Some(unknown) = args
-        .iter()
-        .step_by(2)
-        .find(|a| !["--resolution", "--develop", "--average"].contains(&a.as_str()))
-    {
-        bail!("flow-map: unknown option {unknown} (use --resolution, --develop, --average)");
-    }
-    let resolution = option(&args, "--resolution", DEFAULT_RESOLUTION, false)?;
-    let develop = option(&args, "--develop", 1.5, false)?;
-    let average = option(&args, "--average", 2.0, false)?;
+/// Measures the car's map with the options `args` and writes it.
+pub fn build(args: &[String]) -> Result<()> {
+    let resolution = option(args, "--resolution", DEFAULT_RESOLUTION, false)?;
+    let develop = option(args, "--develop", 1.5, false)?;
+    let average = option(args, "--average", 2.0, false)?;
     let resources = source_resources();
     let car = CarDesign::load(&resources)?;
     let mut map = CoefficientMap {

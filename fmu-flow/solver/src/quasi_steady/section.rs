@@ -1,0 +1,428 @@
+//! Quasi-steady aerodynamics of a section moving across a stream: the beam rig's
+//! `model = quasi-steady`.
+//!
+//! A section of depth D moving across a stream of speed U at the rate y' sees the relative
+//! wind turned by alpha = atan(y'/U). Quasi-steady theory (Parkinson & Smith 1964, see
+//! [`crate::validation::galloping`]) takes its loads to be those of the section held still at
+//! that angle: across the stream `0.5 rho U^2 D L Cy(alpha)`, along it
+//! `0.5 rho U^2 D L Cx(alpha)`, both on the mean stream's dynamic pressure. Cy > 0 pushes the
+//! section the way it moves, so a positive slope at 0 is a negative damping (galloping).
+//!
+//! The map holds Cy and Cx at angles from 0 up, each with the standard error of its mean;
+//! [`measure_angle`] measures one angle with the CFD, the square held still and turned
+//! nose-down by alpha, which is the relative wind of a section moving up. The section is
+//! symmetric, so Cy is odd and Cx even in alpha; between the angles they are interpolated
+//! linearly and beyond the last angle held at its value. The moment is not mapped (zero).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{MapError, MeasureError, bracket};
+use crate::kinematics::Kinematics;
+use crate::simulation::{FlowSettings, FlowSimulation, Loads, PartLoads};
+
+/// The beam map's angles of attack (degrees): dense below 4 degrees, where the slope at 0
+/// (Den Hartog's criterion) is read, and on to 20 degrees, past Parkinson & Smith's peak
+/// (about 14 degrees) and past the largest angle of the quasi-steady limit cycle at 4 m/s.
+pub const BEAM_MAP_ANGLES_DEG: [f64; 10] = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 20.0];
+
+/// The largest angle (degrees) whose points enter the slope at 0 ([`SectionMap::slope_at_zero`]).
+pub const SLOPE_FIT_DEG: f64 = 4.0;
+
+/// One angle of a section map, measured: the coefficients on the mean stream's dynamic
+/// pressure and the section's depth, each with the standard error of its mean.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SectionPoint {
+    /// Cy: the force across the mean stream over `q D`, positive along the motion that makes
+    /// the angle.
+    pub lateral: f64,
+    /// Standard error of `lateral`.
+    pub lateral_error: f64,
+    /// Cx: the force along the mean stream over `q D` (drag is negative).
+    pub along: f64,
+    /// Standard error of `along`.
+    pub along_error: f64,
+}
+
+/// Cy and Cx of a section over the angle of attack, and how they were measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SectionMap {
+    /// The configuration the map is of.
+    pub configuration: String,
+    /// Grid spacing of the CFD runs (m).
+    pub resolution: f64,
+    /// The section's depth across the stream, D (m), that the coefficients are on.
+    pub depth: f64,
+    /// Stream speed of the CFD runs (m/s).
+    pub speed: f64,
+    /// Inflow turbulence of the runs: rms velocity over the speed.
+    pub turbulence_intensity: f64,
+    /// Integral length of the inflow turbulence (m).
+    pub turbulence_length: f64,
+    /// Flow time each run developed from uniform flow before averaging (s).
+    pub develop_time: f64,
+    /// Flow time each run's loads were averaged over (s).
+    pub average_time: f64,
+    /// Length of the blocks whose means give the standard errors (s).
+    pub block_time: f64,
+    /// Angles of attack (rad), increasing from 0.
+    pub angle: Vec<f64>,
+    /// The coefficients at each angle.
+    pub points: Vec<SectionPoint>,
+}
+
+impl SectionMap {
+    /// Checks the angles and the points; the message names the first problem.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.depth.is_finite() && self.depth > 0.0) {
+            return Err(format!("depth = {} m is not a positive length", self.depth));
+        }
+        if self.angle.first() != Some(&0.0) {
+            return Err(format!("angle must start at 0: {:?}", self.angle));
+        }
+        if self.angle.iter().any(|a| !a.is_finite()) || self.angle.windows(2).any(|w| w[1] <= w[0])
+        {
+            return Err(format!(
+                "angle must be finite and increasing: {:?}",
+                self.angle
+            ));
+        }
+        if self.points.len() != self.angle.len() {
+            return Err(format!(
+                "points has {} entries, angle {}",
+                self.points.len(),
+                self.angle.len()
+            ));
+        }
+        let finite = |p: &SectionPoint| {
+            [p.lateral, p.lateral_error, p.along, p.along_error]
+                .iter()
+                .all(|v| v.is_finite())
+        };
+        if let Some(bad) = self.points.iter().position(|p| !finite(p)) {
+            return Err(format!("points[{bad}] is not finite"));
+        }
+        Ok(())
+    }
+
+    /// Reads and checks a map file.
+    pub fn load(file: &Path) -> Result<Self, MapError> {
+        let error = |message: String| MapError {
+            file: file.to_path_buf(),
+            message,
+        };
+        let text = std::fs::read_to_string(file).map_err(|e| error(format!("cannot read: {e}")))?;
+        let map: SectionMap =
+            serde_json::from_str(&text).map_err(|e| error(format!("not a section map: {e}")))?;
+        map.check().map_err(error)?;
+        Ok(map)
+    }
+
+    /// Writes the map as JSON.
+    pub fn save(&self, file: &Path) -> Result<(), MapError> {
+        let error = |message: String| MapError {
+            file: file.to_path_buf(),
+            message,
+        };
+        self.check().map_err(error)?;
+        if let Some(dir) = file.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| error(format!("cannot create: {e}")))?;
+        }
+        let text = serde_json::to_string_pretty(self).map_err(|e| error(e.to_string()))?;
+        std::fs::write(file, text + "\n").map_err(|e| error(format!("cannot write: {e}")))
+    }
+
+    /// Cy and Cx at the angle of attack `alpha` (rad, either sign): Cy odd, Cx even.
+    pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
+        let (i, f) = bracket(&self.angle, alpha.abs());
+        let at = |pick: fn(&SectionPoint) -> f64| {
+            let upper = self.points.get(i + 1).map_or(0.0, pick);
+            (1.0 - f) * pick(&self.points[i]) + f * upper
+        };
+        (alpha.signum() * at(|p| p.lateral), at(|p| p.along))
+    }
+
+    /// The slope dCy/dalpha at 0 (per rad) with its standard error: the least-squares line
+    /// through the origin (Cy is odd) of Cy against tan(alpha) over the angles up to
+    /// [`SLOPE_FIT_DEG`], the points weighted alike. `None` without a point above 0 there.
+    pub fn slope_at_zero(&self) -> Option<(f64, f64)> {
+        let limit = SLOPE_FIT_DEG.to_radians() + 1e-12;
+        let fit: Vec<(f64, &SectionPoint)> = self
+            .angle
+            .iter()
+            .zip(&self.points)
+            .filter(|(a, _)| **a > 0.0 && **a <= limit)
+            .map(|(a, p)| (a.tan(), p))
+            .collect();
+        let tt: f64 = fit.iter().map(|(t, _)| t * t).sum();
+        if tt == 0.0 {
+            return None;
+        }
+        let slope = fit.iter().map(|(t, p)| t * p.lateral).sum::<f64>() / tt;
+        let variance = fit
+            .iter()
+            .map(|(t, p)| (t * p.lateral_error).powi(2))
+            .sum::<f64>()
+            / (tt * tt);
+        Some((slope, variance.sqrt()))
+    }
+}
+
+/// The quasi-steady model of a running section: the map, the air and the span.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SectionQuasiSteady {
+    /// The coefficients.
+    pub map: SectionMap,
+    /// Air density (kg/m^3).
+    pub density: f64,
+    /// Span the per-metre loads are multiplied by (m).
+    pub span: f64,
+    /// The loads of the last step (N, N m).
+    loads: PartLoads,
+}
+
+impl SectionQuasiSteady {
+    /// The model, with the loads at the initial kinematics `k`.
+    pub fn new(map: SectionMap, density: f64, span: f64, k: &Kinematics) -> Self {
+        let mut model = Self {
+            map,
+            density,
+            span,
+            loads: PartLoads::default(),
+        };
+        model.loads = model.loads_at(k);
+        model
+    }
+
+    /// The loads (N) at the kinematics `k`: the section's, on the body; none at rest.
+    pub fn loads_at(&self, k: &Kinematics) -> PartLoads {
+        if k.speed == 0.0 {
+            return PartLoads::default();
+        }
+        let alpha = (k.heave_rate / k.speed).atan();
+        let (lateral, along) = self.map.coefficients(alpha);
+        let scale = 0.5 * self.density * k.speed * k.speed.abs() * self.map.depth * self.span;
+        PartLoads {
+            body: Loads {
+                fx: along * scale,
+                fz: lateral * scale,
+                my: 0.0,
+            },
+            wing: Loads::default(),
+        }
+    }
+
+    /// A communication step of `step` s from inputs `k`: the loads at the step's middle, as
+    /// the car's model takes them.
+    pub fn advance(&mut self, k: &Kinematics, step: f64) {
+        self.loads = self.loads_at(&k.after(0.5 * step));
+    }
+
+    /// The loads of the last step (N, N m).
+    pub fn loads(&self) -> PartLoads {
+        self.loads
+    }
+}
+
+/// Cy and Cx from a held section's loads per metre over q, `c_x = Fx'/q` and `c_z = Fz'/q`
+/// (m), at the angle of attack `alpha` (the section turned nose-down by alpha): the static
+/// force turned back by alpha into the mean stream's axes, over `D / cos^2(alpha)`, since the
+/// moving section's relative wind is faster than the mean stream by 1/cos(alpha).
+pub fn stream_coefficients(c_x: f64, c_z: f64, alpha: f64, depth: f64) -> (f64, f64) {
+    let (sin, cos) = alpha.sin_cos();
+    let scale = 1.0 / (depth * cos * cos);
+    (
+        (c_x * sin + c_z * cos) * scale,
+        (c_x * cos - c_z * sin) * scale,
+    )
+}
+
+/// One angle of a section map, measured: the flow of `settings` (span and depth as they
+/// give them) develops from uniform for `develop` s with the section held at `alpha` (rad) in
+/// a stream of `speed`, then its loads are averaged over `blocks` blocks of `block` s at
+/// communication steps of `step` s. The standard errors take the block means as independent.
+pub fn measure_angle(
+    settings: FlowSettings,
+    speed: f64,
+    alpha: f64,
+    develop: f64,
+    (blocks, block): (usize, f64),
+    step: f64,
+) -> Result<SectionPoint, MeasureError> {
+    let q = 0.5 * settings.density * speed * speed;
+    let span = settings.span;
+    let depth = settings.geometry.reference_length;
+    let k = Kinematics {
+        speed,
+        pitch: alpha,
+        ..Kinematics::default()
+    };
+    let mut flow = FlowSimulation::new(settings, k, 0.0)?;
+    flow.warm_up(&k, develop)?;
+    let per_block = (block / step).round().max(1.0) as usize;
+    let mut means = Vec::with_capacity(blocks);
+    for b in 0..blocks {
+        let mut sum = Loads::default();
+        for n in 0..per_block {
+            flow.advance(&k, ((b * per_block + n) as f64) * step, step)?;
+            sum.add(flow.loads().body);
+        }
+        let c = sum.scaled(1.0 / (per_block as f64 * q * span));
+        means.push(stream_coefficients(c.fx, c.fz, alpha, depth));
+    }
+    let (lateral, lateral_error) = mean_and_error(means.iter().map(|m| m.0));
+    let (along, along_error) = mean_and_error(means.iter().map(|m| m.1));
+    Ok(SectionPoint {
+        lateral,
+        lateral_error,
+        along,
+        along_error,
+    })
+}
+
+/// The mean of `values` and its standard error (sample standard deviation over the square
+/// root of the count; 0 for a single value).
+fn mean_and_error(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let count = values.clone().count() as f64;
+    let mean = values.clone().sum::<f64>() / count;
+    if count < 2.0 {
+        return (mean, 0.0);
+    }
+    let variance = values.map(|v| (v - mean).powi(2)).sum::<f64>() / (count - 1.0);
+    (mean, (variance / count).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A map with Cy = 3 alpha up to 0.1 rad, then 0.3 - 2 (alpha - 0.1); Cx = -2 - alpha.
+    fn map() -> SectionMap {
+        let angle = vec![0.0, 0.05, 0.1, 0.2];
+        let points = angle
+            .iter()
+            .map(|&a: &f64| SectionPoint {
+                lateral: if a <= 0.1 {
+                    3.0 * a
+                } else {
+                    0.3 - 2.0 * (a - 0.1)
+                },
+                lateral_error: 0.01,
+                along: -2.0 - a,
+                along_error: 0.02,
+            })
+            .collect();
+        SectionMap {
+            configuration: "beam".into(),
+            resolution: 0.0025,
+            depth: 0.05,
+            speed: 4.0,
+            turbulence_intensity: 0.04,
+            turbulence_length: 0.05,
+            develop_time: 1.0,
+            average_time: 4.0,
+            block_time: 0.5,
+            angle,
+            points,
+        }
+    }
+
+    #[test]
+    fn cy_is_odd_cx_even_interpolated_and_held_beyond_the_last_angle() {
+        let map = map();
+        let (cy, cx) = map.coefficients(0.075);
+        assert!((cy - 0.225).abs() < 1e-12 && (cx + 2.075).abs() < 1e-12);
+        let (cy, cx) = map.coefficients(-0.075);
+        assert!((cy + 0.225).abs() < 1e-12 && (cx + 2.075).abs() < 1e-12);
+        assert!((map.coefficients(0.15).0 - 0.2).abs() < 1e-12);
+        assert!((map.coefficients(1.0).0 - 0.1).abs() < 1e-12, "held");
+        assert_eq!(map.coefficients(0.0).0, 0.0);
+    }
+
+    #[test]
+    fn the_slope_at_zero_fits_the_small_angles_with_their_errors() {
+        let mut map = map();
+        map.angle = [0.0, 2.0, 4.0, 8.0]
+            .iter()
+            .map(|d: &f64| d.to_radians())
+            .collect();
+        for (p, a) in map.points.iter_mut().zip(&map.angle) {
+            p.lateral = 2.5 * a.tan();
+        }
+        map.points[3].lateral = -5.0; // beyond the fit's 4 degrees
+        let (slope, error) = map.slope_at_zero().unwrap();
+        assert!((slope - 2.5).abs() < 1e-12, "{slope}");
+        let (t2, t4) = (2f64.to_radians().tan(), 4f64.to_radians().tan());
+        let expected = 0.01 * (t2 * t2 + t4 * t4).sqrt() / (t2 * t2 + t4 * t4);
+        assert!(
+            (error - expected).abs() < 1e-12,
+            "{error} against {expected}"
+        );
+    }
+
+    #[test]
+    fn the_loads_follow_the_angle_of_the_relative_wind() {
+        let model = SectionQuasiSteady::new(map(), 1.2, 0.5, &Kinematics::default());
+        assert_eq!(model.loads(), PartLoads::default(), "no stream, no load");
+        let k = Kinematics {
+            speed: 4.0,
+            heave_rate: 0.2,
+            ..Kinematics::default()
+        };
+        let q_area = 0.5 * 1.2 * 16.0 * 0.05 * 0.5;
+        let loads = model.loads_at(&k);
+        let alpha = (k.heave_rate / k.speed).atan();
+        assert!(
+            (loads.body.fz - 3.0 * alpha * q_area).abs() < 1e-12,
+            "{loads:?}"
+        );
+        assert!(
+            (loads.body.fx + (2.0 + alpha) * q_area).abs() < 1e-12,
+            "{loads:?}"
+        );
+        let steep = model.loads_at(&Kinematics {
+            speed: 4.0,
+            heave_rate: 4.0,
+            ..Kinematics::default()
+        });
+        // Moving up at the stream's speed: 45 degrees, past the map's 0.2 rad, held at Cy = 0.1.
+        assert!((steep.body.fz - 0.1 * q_area).abs() < 1e-12, "{steep:?}");
+        assert_eq!(steep.wing, Loads::default());
+    }
+
+    #[test]
+    fn the_static_force_turns_into_the_mean_stream() {
+        // Held at 30 degrees, a pure drag along the relative wind (c_x < 0, c_z = 0) becomes
+        // drag along the stream and a force across it against the motion.
+        let alpha = 30f64.to_radians();
+        let (cy, cx) = stream_coefficients(-1.0, 0.0, alpha, 0.5);
+        let scale = 1.0 / (0.5 * 0.75);
+        assert!((cy + 0.5 * scale).abs() < 1e-12, "{cy}");
+        assert!((cx + 0.75f64.sqrt() * scale).abs() < 1e-12, "{cx}");
+    }
+
+    #[test]
+    fn a_broken_section_map_is_named_with_its_problem() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("beam-quasi-steady.json");
+        let mut broken = map();
+        broken.points.pop();
+        std::fs::write(&file, serde_json::to_string(&broken).unwrap()).unwrap();
+        let error = SectionMap::load(&file).unwrap_err().to_string();
+        assert!(
+            error.contains("beam-quasi-steady.json: points has 3 entries, angle 4"),
+            "{error}"
+        );
+        let mut shifted = map();
+        shifted.angle[0] = 0.01;
+        assert!(
+            shifted
+                .check()
+                .unwrap_err()
+                .contains("angle must start at 0")
+        );
+        map().save(&file).unwrap();
+        assert_eq!(SectionMap::load(&file).unwrap(), map());
+    }
+}
