@@ -101,8 +101,11 @@
     <ScalarVariable name="configuration" valueReference="0" description="Geometry: beam (the study's square-beam rig) or car (the study's car with splitter and rotating rear wing, over the road)" causality="parameter" variability="fixed">
       <String start="beam"/>
     </ScalarVariable>
-    <ScalarVariable name="model" valueReference="3" description="Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients over wing angle, pitch and heave from resources/maps/, times the dynamic pressure)" causality="parameter" variability="fixed">
+    <ScalarVariable name="model" valueReference="3" description="Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients from resources/maps/ times the dynamic pressure: the car over wing angle, pitch and heave, the beam over the angle atan(heave_rate / speed) of its relative wind)" causality="parameter" variability="fixed">
       <String start="cfd"/>
+    </ScalarVariable>
+    <ScalarVariable name="map_file" valueReference="4" description="model = quasi-steady: the coefficient map to use instead of the FMU's resources/maps/&lt;configuration&gt;-quasi-steady.json, a file of the same format (empty: the FMU's own)" causality="parameter" variability="fixed">
+      <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="cache_dir" valueReference="2" description="Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)" causality="parameter" variability="fixed">
       <String start=""/>
@@ -167,7 +170,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
       <Unknown index="34" dependencies="" dependenciesKind=""/>
@@ -176,9 +178,9 @@
       <Unknown index="37" dependencies="" dependenciesKind=""/>
       <Unknown index="38" dependencies="" dependenciesKind=""/>
       <Unknown index="39" dependencies="" dependenciesKind=""/>
+      <Unknown index="40" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
@@ -187,6 +189,7 @@
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -45,6 +45,8 @@ pub struct FlowParameters {
     pub warmup_time: f64,
     /// Where flow-field pictures and VTK files go (empty: nowhere).
     pub output_dir: String,
+    /// `model = quasi-steady`: a map file to use instead of the FMU's own (empty: the FMU's).
+    pub map_file: String,
     /// Where warmed-up flows are cached (empty: the user's cache directory; `off`: no
     /// cache).
     pub cache_dir: String,
@@ -137,6 +139,7 @@ impl Default for FlowParameters {
             domain_above: start::DOMAIN,
             warmup_time: start::WARMUP_TIME,
             output_dir: String::new(),
+            map_file: String::new(),
             cache_dir: String::new(),
             output_interval: start::OUTPUT_INTERVAL,
             turbulence_intensity: start::TURBULENCE_INTENSITY,

@@ -3,7 +3,7 @@
 //! and heave ([`flow_solver::quasi_steady`]); the beam's over the angle of its relative wind,
 //! atan(heave_rate / speed) ([`flow_solver::quasi_steady::section`]).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use flow_solver::geometry::Configuration;
 use flow_solver::kinematics::Kinematics;
@@ -43,7 +43,7 @@ impl QuasiSteadyModel {
 }
 
 /// The quasi-steady model of the parameters' configuration at the initial `inputs`, its map
-/// read from `resources/maps/`.
+/// read from `resources/maps/` or from `map_file`.
 pub fn initialize(
     params: &FlowParameters,
     inputs: &Kinematics,
@@ -51,7 +51,17 @@ pub fn initialize(
     log: &Logger,
 ) -> Result<QuasiSteadyModel, SlaveError> {
     let configuration = params.configuration()?;
-    let file = quasi_steady::map_path(resources, &params.configuration);
+    let file = if params.map_file.is_empty() {
+        quasi_steady::map_path(resources, &params.configuration)
+    } else {
+        PathBuf::from(&params.map_file)
+    };
+    if !params.map_file.is_empty() && !file.is_file() {
+        return Err(SlaveError::new(format!(
+            "map_file = {}: no such file",
+            params.map_file
+        )));
+    }
     if !file.is_file() {
         return Err(SlaveError::new(format!(
             "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map --configuration {} builds it)",

@@ -98,6 +98,8 @@ pub mod vr {
     pub const CACHE_DIR: u32 = 2;
     /// `model`.
     pub const MODEL: u32 = 3;
+    /// `map_file`.
+    pub const MAP_FILE: u32 = 4;
 }
 
 /// Every variable of the Flow FMU.
@@ -193,6 +195,9 @@ pub(crate) const VARIABLES: &[V] = &[
     V::string_parameter("model", vr::MODEL, |s| &s.params.model, |s, v| s.params.model = v.to_owned())
         .describe("Aerodynamics: cfd (the unsteady flow solved) or quasi-steady (steady CFD coefficients from resources/maps/ times the dynamic pressure: the car over wing angle, pitch and heave, the beam over the angle atan(heave_rate / speed) of its relative wind)")
         .start_string(start::MODEL),
+    V::string_parameter("map_file", vr::MAP_FILE, |s| &s.params.map_file, |s, v| s.params.map_file = v.to_owned())
+        .describe("model = quasi-steady: the coefficient map to use instead of the FMU's resources/maps/<configuration>-quasi-steady.json, a file of the same format (empty: the FMU's own)")
+        .start_string(""),
     V::string_parameter("cache_dir", vr::CACHE_DIR, |s| &s.params.cache_dir, |s, v| s.params.cache_dir = v.to_owned())
         .describe("Directory of warmed-up flows, so a rerun with the same parameters skips the warm-up (empty: $XDG_CACHE_HOME/fmu-flow or ~/.cache/fmu-flow; off: no cache)")
         .start_string(""),

@@ -49,36 +49,40 @@ fn require_fresh(artifact: &Path, sources: &[PathBuf]) -> PathBuf {
     artifact.to_path_buf()
 }
 
-/// A product FMU, `target/fmu/<id>.fmu`, checked to be newer than its sources.
-pub fn product_fmu(model_identifier: &str, crate_dir: &str) -> PathBuf {
+/// A product FMU, `target/fmu/<id>.fmu`, checked to be newer than its sources: the
+/// directories `sources` (relative to the workspace root), the fmi2 crate and its committed
+/// model description.
+pub fn product_fmu(model_identifier: &str, sources: &[&str]) -> PathBuf {
     let root = workspace_root();
     let artifact = target_dir()
         .join("fmu")
         .join(format!("{model_identifier}.fmu"));
-    require_fresh(
-        &artifact,
-        &[
-            root.join("fmi2/src"),
-            root.join(crate_dir).join("src"),
-            root.join("modelDescriptions")
-                .join(format!("{model_identifier}.xml")),
-        ],
-    )
+    let mut watched = vec![
+        root.join("fmi2/src"),
+        root.join("modelDescriptions")
+            .join(format!("{model_identifier}.xml")),
+    ];
+    watched.extend(sources.iter().map(|dir| root.join(dir)));
+    require_fresh(&artifact, &watched)
 }
 
 /// The Oscillator FMU.
 pub fn oscillator_fmu() -> PathBuf {
-    product_fmu("Oscillator", "fmu-oscillator")
+    product_fmu("Oscillator", &["fmu-oscillator/src"])
 }
 
 /// The Vehicle FMU.
 pub fn vehicle_fmu() -> PathBuf {
-    product_fmu("Vehicle", "fmu-vehicle")
+    product_fmu("Vehicle", &["fmu-vehicle/src"])
 }
 
-/// The Flow FMU.
+/// The Flow FMU: its crate, the solver inside it and the resources it packs (the car's
+/// outlines, the quasi-steady maps).
 pub fn flow_fmu() -> PathBuf {
-    product_fmu("Flow", "fmu-flow")
+    product_fmu(
+        "Flow",
+        &["fmu-flow/src", "fmu-flow/solver/src", "fmu-flow/resources"],
+    )
 }
 
 /// A foreign FMU built by `cargo xtask foreign-fmus` (pythonfmu) from

@@ -17,6 +17,9 @@
 //!
 //! [`limit_cycles`] gives those amplitudes in closed form; [`simulate`] integrates the
 //! equation itself, and [`settle`] reads frequency, amplitude and growth off the history.
+//! [`polynomial_map`] hands the polynomial to the Flow FMU's quasi-steady model.
+
+use crate::quasi_steady::section::{SectionMap, SectionPoint};
 
 /// A spring-mounted section in a stream (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,6 +118,44 @@ impl OddPolynomial {
         let structural =
             2.0 * section.damping / (section.density * speed * section.depth * section.span);
         a1 - 0.75 * a3 * x + 0.625 * a5 * x * x - 35.0 / 64.0 * a7 * x * x * x - structural
+    }
+}
+
+/// `curve` as a section map ([`SectionMap`]) sampled every `step_deg` degrees from 0 to
+/// `last_deg`, so the Flow FMU's quasi-steady beam (its `map_file` parameter) can run
+/// Parkinson & Smith's curve: Cy only, Cx 0 (no drag; it does not move the section across the
+/// stream), errors 0, `resolution` 0 (no CFD). Between the samples the FMU interpolates
+/// linearly; beyond `last_deg` it holds the last value, where the polynomial (fitted to about
+/// 16 degrees) would run off.
+pub fn polynomial_map(
+    curve: &OddPolynomial,
+    depth: f64,
+    last_deg: f64,
+    step_deg: f64,
+) -> SectionMap {
+    let count = (last_deg / step_deg).round() as usize;
+    let angle: Vec<f64> = (0..=count)
+        .map(|i| (i as f64 * step_deg).to_radians())
+        .collect();
+    let points = angle
+        .iter()
+        .map(|a| SectionPoint {
+            lateral: curve.lateral_force_coefficient(a.tan()),
+            ..SectionPoint::default()
+        })
+        .collect();
+    SectionMap {
+        configuration: "beam".into(),
+        resolution: 0.0,
+        depth,
+        speed: 0.0,
+        turbulence_intensity: 0.0,
+        turbulence_length: 0.0,
+        develop_time: 0.0,
+        average_time: 0.0,
+        block_time: 0.0,
+        angle,
+        points,
     }
 }
 
