@@ -270,6 +270,35 @@ fn inflow_turbulence_shakes_the_beam_which_a_steady_stream_does_not() {
 }
 
 /// The coarse beam with two levels of refinement around it, fitted to the small domain.
+/// The default beam, uniform and refined, holds the beam anywhere within [`beam::TRAVEL`] of
+/// its centre, in its finest block, and refuses a pose beyond the domain by name.
+#[test]
+fn the_default_beam_has_room_to_gallop_two_edges_either_way() {
+    let geometry = beam::geometry();
+    for levels in [0, 1, 2] {
+        let mut settings =
+            FlowSettings::in_air(geometry.clone(), geometry.resolution, beam::LENGTH, SPEED);
+        settings.refinement_levels = levels;
+        let flow = FlowSimulation::new(settings, stream(), 0.0).unwrap();
+        for heave in [-beam::TRAVEL, beam::TRAVEL] {
+            let k = Kinematics {
+                heave,
+                heave_rate: 2.0,
+                ..stream()
+            };
+            flow.check_reach(&k)
+                .unwrap_or_else(|e| panic!("{levels} levels, heave {heave} m: {e}"));
+        }
+        let beyond = Kinematics {
+            heave: geometry.domain.above,
+            ..stream()
+        };
+        let error = flow.check_reach(&beyond).unwrap_err();
+        assert!(matches!(error, FlowError::LeftDomain { .. }), "{error}");
+        assert!(error.to_string().contains("\"beam\""), "{error}");
+    }
+}
+
 fn refined_settings() -> FlowSettings {
     let mut settings = settings();
     settings.geometry.refinement = vec![

@@ -13,6 +13,10 @@ pub const EDGE: f64 = 0.05;
 /// The beam's length (m): the span its 2D loads per metre are multiplied by.
 pub const LENGTH: f64 = 0.54;
 
+/// How far the beam must be able to move across the stream either way (m): two edges, more
+/// than the 1.5 edges of the quasi-steady galloping amplitude at 4 m/s (docs/study.md).
+pub const TRAVEL: f64 = 2.0 * EDGE;
+
 /// The beam's section, centred on the reference point, and its default domain.
 pub fn geometry() -> Geometry {
     let half = 0.5 * EDGE;
@@ -34,17 +38,18 @@ pub fn geometry() -> Geometry {
         reference_length: EDGE,
         span: LENGTH,
         resolution: EDGE / 20.0,
-        // Twice as fine over the beam and its near wake, four times around the beam itself.
+        // Twice as fine over the beam and its near wake, four times around the beam itself;
+        // tall enough for the beam to gallop [`TRAVEL`] either way inside the finest box.
         refinement: vec![
             RefinedBox {
                 level: 1,
                 x: (-10.0 * EDGE, 3.0 * EDGE),
-                z: (-4.0 * EDGE, 4.0 * EDGE),
+                z: (-5.0 * EDGE, 5.0 * EDGE),
             },
             RefinedBox {
                 level: 2,
                 x: (-4.0 * EDGE, 2.0 * EDGE),
-                z: (-2.0 * EDGE, 2.0 * EDGE),
+                z: (-3.0 * EDGE, 3.0 * EDGE),
             },
         ],
         default_refinement_levels: 0,
