@@ -10,6 +10,9 @@
 //!   flow, next to the experiment and each other (see [`braking`]);
 //! - `beam [--stop-time T] [--resolution DX]`: the study's beam rig, its oscillation frequency
 //!   and peak-to-peak amplitude (see [`beam`]);
+//! - `beam-response [--cfd DIR]`: the rig's galloping response against speed and damping,
+//!   quasi-steady with Parkinson & Smith's curve and with our CFD's map, and the coupled CFD
+//!   of a speed sweep (see [`beam_response`]);
 //! - `coupling-study`: scenario A and B (CFD, coarse, and quasi-steady) and the beam rig with
 //!   Jacobi and Gauss-Seidel at four steps (see [`coupling_study`]);
 //! - `demo`: the FMUs in FMPy and small `cosim` runs (see README);
@@ -33,6 +36,7 @@
 #![forbid(unsafe_code)]
 
 mod beam;
+mod beam_response;
 mod bench_sweep;
 mod braking;
 mod coupling_study;
@@ -109,6 +113,7 @@ fn main() -> Result<()> {
         Some("foreign-fmus") => foreign_fmus(&root),
         Some("braking") => braking::braking(&root, &args[1..]),
         Some("beam") => beam::beam(&root, &args[1..]),
+        Some("beam-response") => beam_response::beam_response(&root, &args[1..]),
         Some("coupling-study") => coupling_study::coupling_study(&root, &args[1..]),
         Some("sweep-study") => sweep_study::sweep_study(&root, &args[1..]),
         Some("demo") => demo(&root),
@@ -121,7 +126,7 @@ fn main() -> Result<()> {
         Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <braking|beam|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-braking|flow-map>{}",
+                "usage: cargo xtask <braking|beam|beam-response|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()

@@ -508,7 +508,7 @@ fn plot(dir: &Path, sweep: &StudySweep, pairs: &[Pair]) -> Result<PathBuf> {
 }
 
 /// `git rev-parse --short HEAD` in `root`, if git is there and says.
-fn commit(root: &Path) -> Option<String> {
+pub(crate) fn commit(root: &Path) -> Option<String> {
     let output = Command::new("git")
         .args(["rev-parse", "--short", "HEAD"])
         .current_dir(root)

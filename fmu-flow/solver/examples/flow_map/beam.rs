@@ -113,7 +113,7 @@ pub fn build(args: &[String]) -> Result<()> {
     }
     if let Some((slope, error)) = map.slope_at_zero() {
         println!(
-            "dCy/dalpha at 0 (least squares through the origin, 0 to {SLOPE_FIT_DEG} degrees): {slope:.3} +- {error:.3} (1 se) per rad; Parkinson & Smith (smooth flow): {}",
+            "dCy/dalpha at 0 (Cy = a tan + b tan^3 fitted over 0 to {SLOPE_FIT_DEG} degrees): {slope:.3} +- {error:.3} (1 se) per rad; Parkinson & Smith (smooth flow): {}",
             PARKINSON_SMITH_SQUARE.slope_at_zero()
         );
     }

@@ -143,9 +143,12 @@ impl SectionMap {
         (alpha.signum() * at(|p| p.lateral), at(|p| p.along))
     }
 
-    /// The slope dCy/dalpha at 0 (per rad) with its standard error: the least-squares line
-    /// through the origin (Cy is odd) of Cy against tan(alpha) over the angles up to
-    /// [`SLOPE_FIT_DEG`], the points weighted alike. `None` without a point above 0 there.
+    /// The slope dCy/dalpha at 0 (per rad) with its standard error: the least-squares fit
+    /// Cy = a t + b t^3 (t = tan alpha; Cy is odd) over the angles above 0 up to
+    /// [`SLOPE_FIT_DEG`], the points weighted alike, and the error of `a` from the points'
+    /// standard errors. The cubic term takes up the curve's bend, which a line would read as
+    /// a smaller slope (Parkinson & Smith's curve: 2.65 from its samples at 1 to 4 degrees,
+    /// against a line's 2.18, for its 2.69). `None` with fewer than two such angles.
     pub fn slope_at_zero(&self) -> Option<(f64, f64)> {
         let limit = SLOPE_FIT_DEG.to_radians() + 1e-12;
         let fit: Vec<(f64, &SectionPoint)> = self
@@ -155,16 +158,19 @@ impl SectionMap {
             .filter(|(a, _)| **a > 0.0 && **a <= limit)
             .map(|(a, p)| (a.tan(), p))
             .collect();
-        let tt: f64 = fit.iter().map(|(t, _)| t * t).sum();
-        if tt == 0.0 {
+        if fit.len() < 2 {
             return None;
         }
-        let slope = fit.iter().map(|(t, p)| t * p.lateral).sum::<f64>() / tt;
-        let variance = fit
-            .iter()
-            .map(|(t, p)| (t * p.lateral_error).powi(2))
-            .sum::<f64>()
-            / (tt * tt);
+        let sum =
+            |f: &dyn Fn(f64, &SectionPoint) -> f64| fit.iter().map(|(t, p)| f(*t, p)).sum::<f64>();
+        let s11 = sum(&|t, _| t * t);
+        let s13 = sum(&|t, _| t.powi(4));
+        let s33 = sum(&|t, _| t.powi(6));
+        let determinant = s11 * s33 - s13 * s13;
+        // d a / d Cy_i: the weight of each point in the slope.
+        let weight = |t: f64| (t * s33 - t.powi(3) * s13) / determinant;
+        let slope = sum(&|t, p| weight(t) * p.lateral);
+        let variance = sum(&|t, p| (weight(t) * p.lateral_error).powi(2));
         Some((slope, variance.sqrt()))
     }
 }
@@ -341,23 +347,43 @@ mod tests {
     }
 
     #[test]
-    fn the_slope_at_zero_fits_the_small_angles_with_their_errors() {
+    fn the_slope_at_zero_fits_the_small_angles_with_their_bend_and_errors() {
         let mut map = map();
-        map.angle = [0.0, 2.0, 4.0, 8.0]
+        map.angle = [0.0, 1.0, 2.0, 4.0, 8.0]
             .iter()
             .map(|d: &f64| d.to_radians())
             .collect();
+        map.points = vec![map.points[0]; 5];
         for (p, a) in map.points.iter_mut().zip(&map.angle) {
-            p.lateral = 2.5 * a.tan();
+            p.lateral = 2.5 * a.tan() - 100.0 * a.tan().powi(3);
         }
-        map.points[3].lateral = -5.0; // beyond the fit's 4 degrees
+        map.points[4].lateral = -5.0; // beyond the fit's 4 degrees
         let (slope, error) = map.slope_at_zero().unwrap();
-        assert!((slope - 2.5).abs() < 1e-12, "{slope}");
-        let (t2, t4) = (2f64.to_radians().tan(), 4f64.to_radians().tan());
-        let expected = 0.01 * (t2 * t2 + t4 * t4).sqrt() / (t2 * t2 + t4 * t4);
+        assert!((slope - 2.5).abs() < 1e-9, "{slope}");
+        // The error of the fit's a from 0.01 on each of the three points, by hand.
+        let t: Vec<f64> = [1.0f64, 2.0, 4.0]
+            .iter()
+            .map(|d| d.to_radians().tan())
+            .collect();
+        let (s11, s13, s33) = t.iter().fold((0.0, 0.0, 0.0), |(a, b, c), t| {
+            (a + t * t, b + t.powi(4), c + t.powi(6))
+        });
+        let det = s11 * s33 - s13 * s13;
+        let expected = 0.01
+            * t.iter()
+                .map(|t| ((t * s33 - t.powi(3) * s13) / det).powi(2))
+                .sum::<f64>()
+                .sqrt();
         assert!(
-            (error - expected).abs() < 1e-12,
+            (error - expected).abs() < 1e-9 * expected,
             "{error} against {expected}"
+        );
+        map.angle.truncate(2);
+        map.points.truncate(2);
+        assert_eq!(
+            map.slope_at_zero(),
+            None,
+            "one angle cannot fix a slope and a bend"
         );
     }
 

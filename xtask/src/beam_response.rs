@@ -1,0 +1,463 @@
+//! `cargo xtask beam-response [--cfd DIR]`: the beam rig's response curve, as galloping papers
+//! plot it (A/D against the reduced velocity U/(f_n D), with Den Hartog's onset), and its
+//! amplitude against the springs' damping at 4 m/s. A is the amplitude, half the peak to peak.
+//!
+//! Three models of the lateral force:
+//! - **Parkinson & Smith**: quasi-steady with their measured Cy polynomial
+//!   ([`galloping::PARKINSON_SMITH_SQUARE`]): the limit cycle by harmonic balance, and the
+//!   equation integrated from 1 mm ([`galloping::simulate`], settled by [`galloping::settle`]).
+//! - **Our CFD's Cy map** (`fmu-flow/resources/maps/beam-quasi-steady.json`): the Flow FMU's
+//!   `model = quasi-steady` on the Oscillator FMU, a `cosim sweep` of
+//!   `scenarios/sweeps/beam-speed-quasi-steady.toml` (0.5 to 8 m/s, 400 s each) into
+//!   `out/beam/response-quasi-steady/`; each case's oscillation over its last
+//!   [`QUASI_STEADY_WINDOW`] s. Against damping, the same map integrated by
+//!   [`galloping::simulate`].
+//! - **The coupled CFD**, with `--cfd DIR`: the cases of a finished `cosim sweep run` of
+//!   `scenarios/sweeps/beam-speed-cfd.toml`, each over its last [`CFD_WINDOW`] s.
+//!
+//! Writes `out/beam/response.png`, `out/beam/damping.png` and `out/beam/response.json`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+use flow_solver::geometry::beam::{EDGE, LENGTH};
+use flow_solver::quasi_steady::map_path;
+use flow_solver::quasi_steady::section::SectionMap;
+use flow_solver::simulation::settings::SEA_LEVEL_DENSITY;
+use flow_solver::validation::galloping::{self, MountedSection, PARKINSON_SMITH_SQUARE};
+use master::chart::{self, Line, Panel};
+use serde::Serialize;
+
+use crate::beam::{Oscillation, oscillation};
+use crate::results::read_columns;
+
+/// The rig whose springs the curves are of, relative to the workspace root.
+const RIG: &str = "scenarios/beam-rig.toml";
+/// The quasi-steady speed sweep, relative to the workspace root.
+const QUASI_STEADY_SWEEP: &str = "scenarios/sweeps/beam-speed-quasi-steady.toml";
+/// Where the quasi-steady sweep runs, relative to the workspace root.
+const QUASI_STEADY_OUT: &str = "out/beam/response-quasi-steady";
+/// The last part of each quasi-steady case the oscillation is read over (s).
+pub const QUASI_STEADY_WINDOW: f64 = 20.0;
+/// The last part of each coupled CFD case the oscillation is read over (s).
+pub const CFD_WINDOW: f64 = 5.0;
+/// The tunnel speed of the damping curve (m/s).
+const DAMPING_SPEED: f64 = 4.0;
+/// The damping curve's values (N s/m): 10^-3 to 10 in quarter decades.
+fn damping_values() -> Vec<f64> {
+    (0..=16)
+        .map(|i| 10f64.powf(-3.0 + 0.25 * i as f64))
+        .collect()
+}
+/// The readings of Table 2's damping that docs/study.md's audit compares (N s/m).
+const DAMPING_READINGS: [f64; 4] = [0.006, 0.06, 0.6, 6.0];
+/// Longest integration of the quasi-steady equation (s).
+const LONGEST: f64 = 1200.0;
+
+/// The rig's springs from [`RIG`]'s `beam` instance, with the Flow FMU's square in sea-level
+/// air.
+fn rig(root: &Path) -> Result<MountedSection> {
+    let file = root.join(RIG);
+    let text = std::fs::read_to_string(&file)
+        .with_context(|| format!("cannot read {}", file.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).with_context(|| format!("{} is not TOML", file.display()))?;
+    let beam = table
+        .get("instance")
+        .and_then(|i| i.as_array())
+        .and_then(|list| {
+            list.iter()
+                .find(|i| i.get("name").and_then(|n| n.as_str()) == Some("beam"))
+        })
+        .and_then(|i| i.get("parameters"))
+        .with_context(|| format!("{}: no instance \"beam\" with parameters", file.display()))?;
+    let value = |name: &str| {
+        beam.get(name)
+            .and_then(|v| v.as_float())
+            .with_context(|| format!("{}: beam.{name} is not a number", file.display()))
+    };
+    Ok(MountedSection {
+        mass: value("m")?,
+        stiffness: value("k")?,
+        damping: value("c")?,
+        depth: EDGE,
+        span: LENGTH,
+        density: SEA_LEVEL_DENSITY,
+    })
+}
+
+/// One model's oscillation at one speed or damping.
+#[derive(Clone, Debug, Serialize)]
+struct Point {
+    /// Tunnel speed (m/s).
+    speed_m_s: f64,
+    /// Springs' damping (N s/m).
+    damping_n_s_m: f64,
+    /// Oscillation frequency (Hz; NaN when it died out).
+    frequency_hz: f64,
+    /// Peak-to-peak displacement (m).
+    amplitude_pp_m: f64,
+    /// Whether the quasi-steady equation's cycles settled (galloping::settle); `None` for a
+    /// reading off a run's last window.
+    settled: Option<bool>,
+    /// From 1 mm to 95 % of the settled amplitude (s), where settled.
+    growth_s: Option<f64>,
+}
+
+/// The quasi-steady equation of `section` at `speed` under `cy` (of tan alpha), integrated
+/// from 1 mm until it settles (up to [`LONGEST`] s).
+fn integrated(section: &MountedSection, cy: impl Fn(f64) -> f64 + Copy, speed: f64) -> Point {
+    let mut duration = 100.0;
+    loop {
+        let history = galloping::simulate(section, cy, speed, 1e-3, duration);
+        if let Some(settled) = galloping::settle(&history) {
+            return Point {
+                speed_m_s: speed,
+                damping_n_s_m: section.damping,
+                frequency_hz: settled.frequency,
+                amplitude_pp_m: settled.amplitude_pp,
+                settled: Some(true),
+                growth_s: Some(settled.growth_time),
+            };
+        }
+        if duration >= LONGEST {
+            let from = duration - QUASI_STEADY_WINDOW;
+            let (frequency_hz, amplitude_pp_m) =
+                match oscillation(&history.time, &history.displacement, from) {
+                    Ok(o) => (o.frequency_hz, o.amplitude_pp_m),
+                    Err(_) => (f64::NAN, 0.0),
+                };
+            return Point {
+                speed_m_s: speed,
+                damping_n_s_m: section.damping,
+                frequency_hz,
+                amplitude_pp_m,
+                settled: Some(false),
+                growth_s: None,
+            };
+        }
+        duration *= 2.0;
+    }
+}
+
+/// The oscillations of a sweep's finished cases in `dir`, each over its last `window` s,
+/// with the speed each case set (`flow.speed`), in speed order.
+fn sweep_cases(dir: &Path, window: f64, damping: f64) -> Result<Vec<(Point, Oscillation)>> {
+    let cases = dir.join("cases");
+    let entries =
+        std::fs::read_dir(&cases).with_context(|| format!("cannot read {}", cases.display()))?;
+    let mut points = Vec::new();
+    for entry in entries {
+        let case = entry?.path();
+        let record: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(case.join("case.json"))
+                .with_context(|| format!("{}: no case.json", case.display()))?,
+        )
+        .with_context(|| format!("{}/case.json is not JSON", case.display()))?;
+        if record["status"] != "finished" {
+            bail!(
+                "{}: case {} is not finished ({})",
+                dir.display(),
+                record["id"],
+                record["status"]
+            );
+        }
+        let speed = record["sets"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|s| s.as_str()?.strip_prefix("flow.speed="))
+            .find_map(|v| v.parse::<f64>().ok())
+            .with_context(|| format!("{}: the case sets no flow.speed", case.display()))?;
+        let csv = case.join("results.csv");
+        let columns = read_columns(&csv, &["time", "beam.x"])?;
+        let end = columns[0].last().copied().unwrap_or(0.0);
+        let found = oscillation(&columns[0], &columns[1], end - window)
+            .with_context(|| format!("{}", csv.display()))?;
+        points.push((
+            Point {
+                speed_m_s: speed,
+                damping_n_s_m: damping,
+                frequency_hz: found.frequency_hz,
+                amplitude_pp_m: found.amplitude_pp_m,
+                settled: None,
+                growth_s: None,
+            },
+            found,
+        ));
+    }
+    points.sort_by(|a, b| a.0.speed_m_s.total_cmp(&b.0.speed_m_s));
+    Ok(points)
+}
+
+/// `response.json`.
+#[derive(Serialize)]
+struct Response {
+    commit: Option<String>,
+    /// The rig's natural frequency (Hz), depth (m) and damping (N s/m).
+    natural_frequency_hz: f64,
+    depth_m: f64,
+    damping_n_s_m: f64,
+    /// Den Hartog's onset speed with Parkinson & Smith's slope, and with our map's (m/s).
+    onset_parkinson_smith_m_s: Option<f64>,
+    onset_map_m_s: Option<f64>,
+    /// Our map's dCy/dalpha at 0 and its standard error (per rad).
+    map_slope: Option<(f64, f64)>,
+    /// A/D of Parkinson & Smith's stable limit cycle by harmonic balance, per speed.
+    parkinson_smith_balance: Vec<(f64, f64)>,
+    parkinson_smith: Vec<Point>,
+    map_quasi_steady: Vec<Point>,
+    cfd: Vec<Point>,
+    damping_parkinson_smith_balance: Vec<(f64, f64)>,
+    damping_map: Vec<Point>,
+}
+
+/// A/D of the largest stable harmonic-balance cycle of Parkinson & Smith's polynomial (0 when
+/// there is none: the section does not gallop).
+fn balance_amplitude(section: &MountedSection, speed: f64) -> f64 {
+    galloping::limit_cycles(section, &PARKINSON_SMITH_SQUARE, speed)
+        .iter()
+        .filter(|c| c.stable)
+        .map(|c| c.amplitude / section.depth)
+        .fold(0.0, f64::max)
+}
+
+/// Runs the curves; see the module docs.
+pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
+    let cfd_dir = match args {
+        [] => None,
+        [flag, dir] if flag == "--cfd" => Some(PathBuf::from(dir)),
+        _ => bail!(
+            "usage: cargo xtask beam-response [--cfd DIR] (got {})",
+            args.join(" ")
+        ),
+    };
+    let section = rig(root)?;
+    let map_file = map_path(&root.join("fmu-flow/resources"), "beam");
+    let map = SectionMap::load(&map_file)?;
+    let map_cy = |t: f64| map.coefficients(t.atan()).0;
+    let ps_cy = |t: f64| PARKINSON_SMITH_SQUARE.lateral_force_coefficient(t);
+    let map_slope = map.slope_at_zero();
+    let cosim = crate::build_fmus_and_cosim(root)?;
+
+    let out = root.join(QUASI_STEADY_OUT);
+    if out.exists() {
+        std::fs::remove_dir_all(&out).with_context(|| format!("cannot clear {}", out.display()))?;
+    }
+    println!("\ncosim sweep: {QUASI_STEADY_SWEEP}");
+    for action in ["run", "collect"] {
+        let status = Command::new(&cosim)
+            .args(["sweep", action, QUASI_STEADY_SWEEP, "--out"])
+            .arg(&out)
+            .args(if action == "run" {
+                &["--quiet"][..]
+            } else {
+                &[]
+            })
+            .current_dir(root)
+            .status()
+            .with_context(|| format!("cannot start {}", cosim.display()))?;
+        if !status.success() {
+            bail!("cosim sweep {action} {QUASI_STEADY_SWEEP} failed ({status})");
+        }
+    }
+    let map_quasi_steady: Vec<Point> = sweep_cases(&out, QUASI_STEADY_WINDOW, section.damping)?
+        .into_iter()
+        .map(|(p, _)| p)
+        .collect();
+    let cfd: Vec<Point> = match &cfd_dir {
+        Some(dir) => sweep_cases(dir, CFD_WINDOW, section.damping)?
+            .into_iter()
+            .map(|(p, _)| p)
+            .collect(),
+        None => Vec::new(),
+    };
+    let speeds: Vec<f64> = map_quasi_steady.iter().map(|p| p.speed_m_s).collect();
+    let parkinson_smith: Vec<Point> = speeds
+        .iter()
+        .map(|&u| integrated(&section, ps_cy, u))
+        .collect();
+    let fine: Vec<f64> = (1..=160).map(|i| 0.05 * i as f64).collect();
+    let parkinson_smith_balance: Vec<(f64, f64)> = fine
+        .iter()
+        .map(|&u| (u, balance_amplitude(&section, u)))
+        .collect();
+    let with_damping = |c: f64| MountedSection {
+        damping: c,
+        ..section
+    };
+    let damping_parkinson_smith_balance: Vec<(f64, f64)> = (0..=64)
+        .map(|i| 10f64.powf(-3.0 + 4.0 * i as f64 / 64.0))
+        .map(|c| (c, balance_amplitude(&with_damping(c), DAMPING_SPEED)))
+        .collect();
+    let damping_map: Vec<Point> = damping_values()
+        .into_iter()
+        .map(|c| integrated(&with_damping(c), map_cy, DAMPING_SPEED))
+        .collect();
+
+    let f_n = section.natural_frequency();
+    let d = section.depth;
+    println!(
+        "\nthe rig: f_n {f_n:.4} Hz, D {d} m, c {} N s/m; map {} ({} m grid, slope at 0 {})",
+        section.damping,
+        map_file.display(),
+        map.resolution,
+        map_slope.map_or("none".into(), |(s, e)| format!("{s:.2} +- {e:.2} per rad"))
+    );
+    println!(
+        "{:>7} {:>7} | {:>9} {:>9} {:>8} | {:>9} {:>9} | {:>9} {:>9}",
+        "U (m/s)", "U/fD", "P&S HB", "P&S int", "growth", "map QS", "f (Hz)", "CFD", "f (Hz)"
+    );
+    for (i, p) in map_quasi_steady.iter().enumerate() {
+        let u = p.speed_m_s;
+        let ps = &parkinson_smith[i];
+        let cfd_point = cfd.iter().find(|c| (c.speed_m_s - u).abs() < 1e-9);
+        println!(
+            "{u:>7.2} {:>7.2} | {:>9.3} {:>9.3} {:>8} | {:>9.3} {:>9.3} | {:>9} {:>9}",
+            u / (f_n * d),
+            balance_amplitude(&section, u),
+            0.5 * ps.amplitude_pp_m / d,
+            ps.growth_s.map_or("-".into(), |g| format!("{g:.1} s")),
+            0.5 * p.amplitude_pp_m / d,
+            p.frequency_hz,
+            cfd_point.map_or("".into(), |c| format!("{:.3}", 0.5 * c.amplitude_pp_m / d)),
+            cfd_point.map_or("".into(), |c| format!("{:.3}", c.frequency_hz)),
+        );
+    }
+    println!("(A/D, A half the peak to peak; HB harmonic balance, int integrated from 1 mm)");
+
+    let response = Response {
+        commit: crate::sweep_study::commit(root),
+        natural_frequency_hz: f_n,
+        depth_m: d,
+        damping_n_s_m: section.damping,
+        onset_parkinson_smith_m_s: section.onset_speed(PARKINSON_SMITH_SQUARE.slope_at_zero()),
+        onset_map_m_s: map_slope.and_then(|(s, _)| section.onset_speed(s)),
+        map_slope,
+        parkinson_smith_balance,
+        parkinson_smith,
+        map_quasi_steady,
+        cfd,
+        damping_parkinson_smith_balance,
+        damping_map,
+    };
+    let summary = root.join("out/beam/response.json");
+    std::fs::write(&summary, serde_json::to_string_pretty(&response)? + "\n")
+        .with_context(|| format!("cannot write {}", summary.display()))?;
+    println!("wrote {}", summary.display());
+    plot(root, &response)
+}
+
+/// The two pictures.
+fn plot(root: &Path, r: &Response) -> Result<()> {
+    let reduced = |u: f64| u / (r.natural_frequency_hz * r.depth_m);
+    let a_d = |pp: f64| 0.5 * pp / r.depth_m;
+    let curve = |points: &[Point], x: &dyn Fn(&Point) -> f64| -> Vec<(f64, f64)> {
+        points
+            .iter()
+            .map(|p| (x(p), a_d(p.amplitude_pp_m)))
+            .collect()
+    };
+    let top = r
+        .parkinson_smith_balance
+        .iter()
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
+    let marker = |label: String, x: f64, color| Line {
+        label,
+        color,
+        points: vec![(x, 0.0), (x, top)],
+        error_bars: Vec::new(),
+    };
+    let mut lines = vec![
+        Line {
+            label: "Parkinson & Smith, harmonic balance".into(),
+            color: chart::palette(0),
+            points: r
+                .parkinson_smith_balance
+                .iter()
+                .map(|&(u, a)| (reduced(u), a))
+                .collect(),
+            error_bars: Vec::new(),
+        },
+        Line {
+            label: "our CFD's Cy map, quasi-steady FMU".into(),
+            color: chart::palette(1),
+            points: curve(&r.map_quasi_steady, &|p| reduced(p.speed_m_s)),
+            error_bars: Vec::new(),
+        },
+    ];
+    if !r.cfd.is_empty() {
+        lines.push(Line {
+            label: "coupled CFD (5 mm grid)".into(),
+            color: chart::palette(2),
+            points: curve(&r.cfd, &|p| reduced(p.speed_m_s)),
+            error_bars: Vec::new(),
+        });
+    }
+    if let Some(onset) = r.onset_parkinson_smith_m_s {
+        lines.push(marker(
+            format!("onset, Parkinson & Smith's slope ({onset:.3} m/s)"),
+            reduced(onset),
+            chart::palette(3),
+        ));
+    }
+    if let Some(onset) = r.onset_map_m_s {
+        lines.push(marker(
+            format!("onset, our map's slope ({onset:.3} m/s)"),
+            reduced(onset),
+            chart::palette(4),
+        ));
+    }
+    let response = chart::draw(
+        &root.join("out/beam/response.png"),
+        &[Panel {
+            title: format!(
+                "beam rig response, c = {} N s/m (A: half the peak to peak)",
+                r.damping_n_s_m
+            ),
+            x_label: "reduced velocity U / (f_n D)".into(),
+            y_label: "A / D".into(),
+            lines,
+        }],
+    )?;
+    println!("wrote {}", response.display());
+    let log_c = |c: f64| c.log10();
+    let mut lines = vec![
+        Line {
+            label: "Parkinson & Smith, harmonic balance".into(),
+            color: chart::palette(0),
+            points: r
+                .damping_parkinson_smith_balance
+                .iter()
+                .map(|&(c, a)| (log_c(c), a))
+                .collect(),
+            error_bars: Vec::new(),
+        },
+        Line {
+            label: "our CFD's Cy map, quasi-steady, integrated".into(),
+            color: chart::palette(1),
+            points: curve(&r.damping_map, &|p| log_c(p.damping_n_s_m)),
+            error_bars: Vec::new(),
+        },
+    ];
+    for (i, c) in DAMPING_READINGS.iter().enumerate() {
+        lines.push(marker(
+            format!("reading {c} N s/m"),
+            log_c(*c),
+            chart::palette(2 + i),
+        ));
+    }
+    let damping = chart::draw(
+        &root.join("out/beam/damping.png"),
+        &[Panel {
+            title: format!("beam rig at {DAMPING_SPEED} m/s against the springs' damping"),
+            x_label: "log10 of the damping c (N s/m)".into(),
+            y_label: "A / D".into(),
+            lines,
+        }],
+    )?;
+    println!("wrote {}", damping.display());
+    Ok(())
+}
