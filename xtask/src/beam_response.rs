@@ -15,7 +15,8 @@
 //! - **The coupled CFD**, with `--cfd DIR`: the cases of a finished `cosim sweep run` of
 //!   `scenarios/sweeps/beam-speed-cfd.toml`, each over its last [`CFD_WINDOW`] s.
 //!
-//! Writes `out/beam/response.png`, `out/beam/damping.png` and `out/beam/response.json`.
+//! Writes `out/beam/response.png`, `out/beam/damping.png`, `out/beam/cy.png` (our map's Cy
+//! next to Parkinson & Smith's) and `out/beam/response.json`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -346,7 +347,58 @@ pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
     std::fs::write(&summary, serde_json::to_string_pretty(&response)? + "\n")
         .with_context(|| format!("cannot write {}", summary.display()))?;
     println!("wrote {}", summary.display());
-    plot(root, &response)
+    plot(root, &response)?;
+    plot_map(root, &map)
+}
+
+/// Our map's Cy with its 95 % intervals next to Parkinson & Smith's polynomial, to the end
+/// of its fit (16 degrees).
+fn plot_map(root: &Path, map: &SectionMap) -> Result<()> {
+    let ours = Line {
+        label: format!(
+            "our CFD ({} m grid, {} turbulence), 95 % intervals",
+            map.resolution, map.turbulence_intensity
+        ),
+        color: chart::palette(1),
+        points: map
+            .angle
+            .iter()
+            .zip(&map.points)
+            .map(|(a, p)| (a.to_degrees(), p.lateral))
+            .collect(),
+        error_bars: map
+            .angle
+            .iter()
+            .zip(&map.points)
+            .map(|(a, p)| {
+                let half = 1.96 * p.lateral_error;
+                (a.to_degrees(), p.lateral - half, p.lateral + half)
+            })
+            .collect(),
+    };
+    let reference = Line {
+        label: "Parkinson & Smith (1964), smooth flow".into(),
+        color: chart::palette(0),
+        points: (0..=64)
+            .map(|i| 0.25 * i as f64)
+            .map(|d: f64| {
+                let t = d.to_radians().tan();
+                (d, PARKINSON_SMITH_SQUARE.lateral_force_coefficient(t))
+            })
+            .collect(),
+        error_bars: Vec::new(),
+    };
+    let file = chart::draw(
+        &root.join("out/beam/cy.png"),
+        &[Panel {
+            title: "square section: lateral-force coefficient against the angle of attack".into(),
+            x_label: "angle of attack (degrees)".into(),
+            y_label: "Cy".into(),
+            lines: vec![reference, ours],
+        }],
+    )?;
+    println!("wrote {}", file.display());
+    Ok(())
 }
 
 /// The two pictures.

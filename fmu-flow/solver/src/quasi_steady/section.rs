@@ -133,14 +133,21 @@ impl SectionMap {
         std::fs::write(file, text + "\n").map_err(|e| error(format!("cannot write: {e}")))
     }
 
-    /// Cy and Cx at the angle of attack `alpha` (rad, either sign): Cy odd, Cx even.
+    /// Cy and Cx at the angle of attack `alpha` (rad, either sign): Cy odd, Cx even. Cy at 0
+    /// is 0 by symmetry; the mean measured there only shows the measurement's noise.
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
         let (i, f) = bracket(&self.angle, alpha.abs());
-        let at = |pick: fn(&SectionPoint) -> f64| {
-            let upper = self.points.get(i + 1).map_or(0.0, pick);
-            (1.0 - f) * pick(&self.points[i]) + f * upper
+        let lateral = |j: usize| if j == 0 { 0.0 } else { self.points[j].lateral };
+        let along = |j: usize| self.points[j].along;
+        let at = |value: &dyn Fn(usize) -> f64| {
+            let upper = if i + 1 < self.points.len() {
+                value(i + 1)
+            } else {
+                0.0
+            };
+            (1.0 - f) * value(i) + f * upper
         };
-        (alpha.signum() * at(|p| p.lateral), at(|p| p.along))
+        (alpha.signum() * at(&lateral), at(&along))
     }
 
     /// The slope dCy/dalpha at 0 (per rad) with its standard error: the least-squares fit
@@ -343,7 +350,10 @@ mod tests {
         assert!((cy + 0.225).abs() < 1e-12 && (cx + 2.075).abs() < 1e-12);
         assert!((map.coefficients(0.15).0 - 0.2).abs() < 1e-12);
         assert!((map.coefficients(1.0).0 - 0.1).abs() < 1e-12, "held");
-        assert_eq!(map.coefficients(0.0).0, 0.0);
+        let mut noisy = map.clone();
+        noisy.points[0].lateral = 0.01;
+        assert_eq!(noisy.coefficients(0.0).0, 0.0, "Cy(0) is 0 by symmetry");
+        assert!((noisy.coefficients(-0.025).0 + 0.075).abs() < 1e-12);
     }
 
     #[test]
