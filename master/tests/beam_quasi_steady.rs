@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{cosim, stderr};
+use common::{columns, cosim, stderr};
 use e2e::artifacts::{flow_fmu, oscillator_fmu, workspace_root};
 use flow_solver::geometry::beam::{EDGE, LENGTH};
 use flow_solver::simulation::settings::SEA_LEVEL_DENSITY;
@@ -42,23 +42,11 @@ fn run(dir: &std::path::Path, map: &std::path::Path, speed: f64, stop_time: f64)
         &format!("flow.speed={speed}"),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let mut reader = csv_rows(&out.join("results.csv"));
-    let header = reader.remove(0);
-    let t = header.iter().position(|h| h == "time").unwrap();
-    let x = header.iter().position(|h| h == "beam.x").unwrap();
+    let mut columns = columns(&out.join("results.csv"), &["time", "beam.x"]);
     History {
-        time: reader.iter().map(|r| r[t].parse().unwrap()).collect(),
-        displacement: reader.iter().map(|r| r[x].parse().unwrap()).collect(),
+        displacement: columns.pop().unwrap(),
+        time: columns.pop().unwrap(),
     }
-}
-
-/// The cells of a CSV file, row by row (the header first).
-fn csv_rows(path: &std::path::Path) -> Vec<Vec<String>> {
-    std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .lines()
-        .map(|l| l.split(',').map(str::to_owned).collect())
-        .collect()
 }
 
 #[test]

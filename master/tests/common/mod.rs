@@ -78,3 +78,27 @@ pub fn last_row(csv: &Path) -> Vec<String> {
         .map(str::to_owned)
         .collect()
 }
+
+/// The columns `names` of a results CSV, each as numbers down the rows.
+pub fn columns(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(csv).unwrap_or_else(|e| panic!("{}: {e}", csv.display()));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let index: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .unwrap_or_else(|| panic!("{}: no column {n}", csv.display()))
+        })
+        .collect();
+    let mut columns = vec![Vec::new(); names.len()];
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        for (column, &i) in columns.iter_mut().zip(&index) {
+            column.push(cells[i].parse().expect("a number"));
+        }
+    }
+    columns
+}

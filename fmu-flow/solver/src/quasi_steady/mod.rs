@@ -19,6 +19,7 @@ pub mod section;
 
 use std::path::{Path, PathBuf};
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::kinematics::Kinematics;
@@ -48,6 +49,41 @@ pub struct MapError {
     pub file: PathBuf,
     /// What is wrong.
     pub message: String,
+}
+
+/// Reads the JSON map file `file` and checks it with `check`; `what` names the kind of map
+/// in the error of a file that is not one.
+pub(crate) fn load_map<T: DeserializeOwned>(
+    file: &Path,
+    what: &str,
+    check: fn(&T) -> Result<(), String>,
+) -> Result<T, MapError> {
+    let error = |message: String| MapError {
+        file: file.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(file).map_err(|e| error(format!("cannot read: {e}")))?;
+    let map: T = serde_json::from_str(&text).map_err(|e| error(format!("not {what}: {e}")))?;
+    check(&map).map_err(error)?;
+    Ok(map)
+}
+
+/// Checks `map` with `check` and writes it to `file` as JSON, creating its directory.
+pub(crate) fn save_map<T: Serialize>(
+    map: &T,
+    file: &Path,
+    check: fn(&T) -> Result<(), String>,
+) -> Result<(), MapError> {
+    let error = |message: String| MapError {
+        file: file.to_path_buf(),
+        message,
+    };
+    check(map).map_err(error)?;
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| error(format!("cannot create: {e}")))?;
+    }
+    let text = serde_json::to_string_pretty(map).map_err(|e| error(e.to_string()))?;
+    std::fs::write(file, text + "\n").map_err(|e| error(format!("cannot write: {e}")))
 }
 
 /// Load coefficients of one part on the map's grid, flattened wing angle first, then pitch,
@@ -169,29 +205,12 @@ impl CoefficientMap {
 
     /// Reads and checks a map file.
     pub fn load(file: &Path) -> Result<Self, MapError> {
-        let error = |message: String| MapError {
-            file: file.to_path_buf(),
-            message,
-        };
-        let text = std::fs::read_to_string(file).map_err(|e| error(format!("cannot read: {e}")))?;
-        let map: CoefficientMap =
-            serde_json::from_str(&text).map_err(|e| error(format!("not a map: {e}")))?;
-        map.check().map_err(error)?;
-        Ok(map)
+        load_map(file, "a map", Self::check)
     }
 
     /// Writes the map as JSON.
     pub fn save(&self, file: &Path) -> Result<(), MapError> {
-        let error = |message: String| MapError {
-            file: file.to_path_buf(),
-            message,
-        };
-        self.check().map_err(error)?;
-        if let Some(dir) = file.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| error(format!("cannot create: {e}")))?;
-        }
-        let text = serde_json::to_string_pretty(self).map_err(|e| error(e.to_string()))?;
-        std::fs::write(file, text + "\n").map_err(|e| error(format!("cannot write: {e}")))
+        save_map(self, file, Self::check)
     }
 
     /// The coefficients at `k`'s wing angle, pitch and heave (m, m, m^2 per part).

@@ -18,7 +18,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{MapError, MeasureError, bracket};
+use super::{MapError, MeasureError, bracket, load_map, save_map};
 use crate::kinematics::Kinematics;
 use crate::simulation::{FlowSettings, FlowSimulation, Loads, PartLoads};
 
@@ -108,29 +108,12 @@ impl SectionMap {
 
     /// Reads and checks a map file.
     pub fn load(file: &Path) -> Result<Self, MapError> {
-        let error = |message: String| MapError {
-            file: file.to_path_buf(),
-            message,
-        };
-        let text = std::fs::read_to_string(file).map_err(|e| error(format!("cannot read: {e}")))?;
-        let map: SectionMap =
-            serde_json::from_str(&text).map_err(|e| error(format!("not a section map: {e}")))?;
-        map.check().map_err(error)?;
-        Ok(map)
+        load_map(file, "a section map", Self::check)
     }
 
     /// Writes the map as JSON.
     pub fn save(&self, file: &Path) -> Result<(), MapError> {
-        let error = |message: String| MapError {
-            file: file.to_path_buf(),
-            message,
-        };
-        self.check().map_err(error)?;
-        if let Some(dir) = file.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| error(format!("cannot create: {e}")))?;
-        }
-        let text = serde_json::to_string_pretty(self).map_err(|e| error(e.to_string()))?;
-        std::fs::write(file, text + "\n").map_err(|e| error(format!("cannot write: {e}")))
+        save_map(self, file, Self::check)
     }
 
     /// Cy and Cx at the angle of attack `alpha` (rad, either sign): Cy odd, Cx even. Cy at 0
