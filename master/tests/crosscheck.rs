@@ -40,10 +40,11 @@ fn fmpy_validates_every_product_fmu() {
     assert!(fmus.len() >= 2, "{fmus:?}");
 }
 
-/// The scenarios whose CFD flow takes minutes as written (the study's braking runs and the
-/// beam rig, both readings of its damping, on its fine grid), each with the short, coarse
-/// settings it is cross-checked with instead.
-const LONG_CFD: [(&str, &[&str]); 4] = [
+/// The scenarios that take minutes as written (the study's braking runs and the beam rig, both
+/// readings of its damping, on its fine grid; the coarse rig's 20 s; the quasi-steady rig's
+/// 400 s, long for a Python master), each with the short, coarse settings it is
+/// cross-checked with instead.
+const LONG: [(&str, &[&str]); 6] = [
     (
         "scenarios/braking-stationary.toml",
         &[
@@ -65,6 +66,8 @@ const LONG_CFD: [(&str, &[&str]); 4] = [
         "scenarios/beam-rig-table2-literal.toml",
         &["flow.resolution=0.005"],
     ),
+    ("scenarios/beam-rig-coarse.toml", &[]),
+    ("scenarios/beam-rig-quasi-steady.toml", &[]),
 ];
 
 #[test]
@@ -73,7 +76,7 @@ fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
     let cosim = env!("CARGO_BIN_EXE_cosim");
     let scenarios: Vec<String> = files("scenarios", "toml")
         .into_iter()
-        .filter(|f| !LONG_CFD.iter().any(|(long, _)| f.ends_with(long)))
+        .filter(|f| !LONG.iter().any(|(long, _)| f.ends_with(long)))
         .collect();
     let mut args = vec!["master", "--cosim", cosim];
     args.extend(scenarios.iter().map(String::as_str));
@@ -87,10 +90,10 @@ fn a_python_master_on_fmpy_gives_the_same_csv_as_cosim_on_every_scenario() {
 }
 
 #[test]
-fn the_long_cfd_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master() {
+fn the_long_scenarios_run_coarse_and_short_alike_in_cosim_and_an_fmpy_master() {
     let _ = (vehicle_fmu(), flow_fmu(), oscillator_fmu());
     let cosim = env!("CARGO_BIN_EXE_cosim");
-    for (scenario, sets) in LONG_CFD {
+    for (scenario, sets) in LONG {
         let system = workspace_root().join(scenario);
         let system = system.to_string_lossy();
         let mut args = vec!["master", "--cosim", cosim, "--stop-time", "0.1"];
