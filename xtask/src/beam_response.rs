@@ -209,6 +209,8 @@ struct Response {
     parkinson_smith_balance: Vec<(f64, f64)>,
     parkinson_smith: Vec<Point>,
     map_quasi_steady: Vec<Point>,
+    /// The map's quasi-steady equation integrated by the validation code, per speed.
+    map_integrated: Vec<Point>,
     cfd: Vec<Point>,
     damping_parkinson_smith_balance: Vec<(f64, f64)>,
     damping_map: Vec<Point>,
@@ -279,6 +281,10 @@ pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
         .iter()
         .map(|&u| integrated(&section, ps_cy, u))
         .collect();
+    let map_integrated: Vec<Point> = speeds
+        .iter()
+        .map(|&u| integrated(&section, map_cy, u))
+        .collect();
     let fine: Vec<f64> = (1..=160).map(|i| 0.05 * i as f64).collect();
     let parkinson_smith_balance: Vec<(f64, f64)> = fine
         .iter()
@@ -307,26 +313,46 @@ pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
         map_slope.map_or("none".into(), |(s, e)| format!("{s:.2} +- {e:.2} per rad"))
     );
     println!(
-        "{:>7} {:>7} | {:>9} {:>9} {:>8} | {:>9} {:>9} | {:>9} {:>9}",
-        "U (m/s)", "U/fD", "P&S HB", "P&S int", "growth", "map QS", "f (Hz)", "CFD", "f (Hz)"
+        "{:>7} {:>7} | {:>9} {:>9} {:>8} | {:>9} {:>9} {:>9} {:>8} | {:>9} {:>9}",
+        "U (m/s)",
+        "U/fD",
+        "P&S HB",
+        "P&S int",
+        "growth",
+        "map FMU",
+        "f (Hz)",
+        "map int",
+        "growth",
+        "CFD",
+        "f (Hz)"
     );
     for (i, p) in map_quasi_steady.iter().enumerate() {
         let u = p.speed_m_s;
         let ps = &parkinson_smith[i];
+        let ours = &map_integrated[i];
+        let growth = |p: &Point| match (p.settled, p.growth_s) {
+            (_, Some(g)) => format!("{g:.1} s"),
+            (Some(false), _) => "unsettled".into(),
+            _ => "-".into(),
+        };
         let cfd_point = cfd.iter().find(|c| (c.speed_m_s - u).abs() < 1e-9);
         println!(
-            "{u:>7.2} {:>7.2} | {:>9.3} {:>9.3} {:>8} | {:>9.3} {:>9.3} | {:>9} {:>9}",
+            "{u:>7.2} {:>7.2} | {:>9.3} {:>9.3} {:>8} | {:>9.3} {:>9.3} {:>9.3} {:>8} | {:>9} {:>9}",
             u / (f_n * d),
             balance_amplitude(&section, u),
             0.5 * ps.amplitude_pp_m / d,
-            ps.growth_s.map_or("-".into(), |g| format!("{g:.1} s")),
+            growth(ps),
             0.5 * p.amplitude_pp_m / d,
             p.frequency_hz,
+            0.5 * ours.amplitude_pp_m / d,
+            growth(ours),
             cfd_point.map_or("".into(), |c| format!("{:.3}", 0.5 * c.amplitude_pp_m / d)),
             cfd_point.map_or("".into(), |c| format!("{:.3}", c.frequency_hz)),
         );
     }
-    println!("(A/D, A half the peak to peak; HB harmonic balance, int integrated from 1 mm)");
+    println!(
+        "(A/D, A half the peak to peak; HB harmonic balance; FMU the Flow FMU's quasi-steady beam over the last {QUASI_STEADY_WINDOW} s of 400; int integrated from 1 mm by the validation code, growth to 95 % of the settled amplitude)"
+    );
 
     let response = Response {
         commit: crate::sweep_study::commit(root),
@@ -339,6 +365,7 @@ pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
         parkinson_smith_balance,
         parkinson_smith,
         map_quasi_steady,
+        map_integrated,
         cfd,
         damping_parkinson_smith_balance,
         damping_map,
