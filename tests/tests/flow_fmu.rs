@@ -17,6 +17,7 @@ const CONFIGURATION: u32 = 0;
 const OUTPUT_DIR: u32 = 1;
 const CACHE_DIR: u32 = 2;
 const MODEL: u32 = 3;
+const MAP_FILE: u32 = 4;
 
 /// A coarse beam (5 cells per edge) in a small domain, not yet initialized.
 fn coarse<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
@@ -247,7 +248,7 @@ fn the_quasi_steady_car_gives_its_maps_coefficients_times_the_dynamic_pressure()
 }
 
 #[test]
-fn an_unknown_model_and_a_configuration_without_a_map_are_named() {
+fn an_unknown_model_and_a_missing_map_file_are_named() {
     let fmu = LoadedFmu::load(&flow_fmu());
     let unknown = coarse(&fmu, "lbm");
     assert_eq!(unknown.set_string(&[MODEL], &["lbm"]), fmi2Status::OK);
@@ -257,7 +258,25 @@ fn an_unknown_model_and_a_configuration_without_a_map_are_named() {
     );
     let beam = coarse(&fmu, "beam");
     assert_eq!(beam.set_string(&[MODEL], &["quasi-steady"]), fmi2Status::OK);
-    assert_initialization_fails(&beam, "configuration beam has no coefficient map");
+    assert_eq!(
+        beam.set_string(&[MAP_FILE], &["/nonexistent/beam-map.json"]),
+        fmi2Status::OK
+    );
+    assert_initialization_fails(&beam, "map_file = /nonexistent/beam-map.json: no such file");
+}
+
+/// The beam's quasi-steady model reads the FMU's own map: moving up at 1 degree of relative
+/// wind, the map's Cy (positive there) pushes it up, and the drag is a negative Fx.
+#[test]
+fn the_quasi_steady_beam_reads_its_map_from_the_unpacked_resources() {
+    let fmu = LoadedFmu::load(&flow_fmu());
+    let beam = coarse(&fmu, "beam-quasi-steady");
+    assert_eq!(beam.set_string(&[MODEL], &["quasi-steady"]), fmi2Status::OK);
+    beam.initialize(0.0, None);
+    beam.set_reals(&[("heave_rate", 4.0 * 1f64.to_radians().tan())]);
+    assert_eq!(beam.do_step(0.0, STEP), fmi2Status::OK);
+    let loads = beam.reals(&["Fx", "Fz"]);
+    assert!(loads[0] < 0.0 && loads[1] > 0.0, "{loads:?}");
 }
 
 #[test]
