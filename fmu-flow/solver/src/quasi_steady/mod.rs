@@ -312,17 +312,36 @@ pub fn measure_point(
     average: f64,
     step: f64,
 ) -> Result<PartLoads, MeasureError> {
+    let means = measure_blocks(settings, k, develop, (1, average), step)?;
+    Ok(means[0])
+}
+
+/// The loads of the flow of `settings` at the steady kinematics `k` over `blocks` successive
+/// blocks of `block` s each, after it developed from uniform for `develop` s: per block the
+/// mean of the communication steps' loads (steps of `step` s) over the dynamic pressure and
+/// the span (m, m^2).
+pub fn measure_blocks(
+    settings: FlowSettings,
+    k: &Kinematics,
+    develop: f64,
+    (blocks, block): (usize, f64),
+    step: f64,
+) -> Result<Vec<PartLoads>, MeasureError> {
     let q = 0.5 * settings.density * k.speed * k.speed;
     let span = settings.span;
     let mut flow = FlowSimulation::new(settings, *k, 0.0)?;
     flow.warm_up(k, develop)?;
-    let steps = (average / step).round().max(1.0) as usize;
-    let mut sum = PartLoads::default();
-    for n in 0..steps {
-        flow.advance(k, n as f64 * step, step)?;
-        sum.add(flow.loads());
+    let per_block = (block / step).round().max(1.0) as usize;
+    let mut means = Vec::with_capacity(blocks);
+    for b in 0..blocks {
+        let mut sum = PartLoads::default();
+        for n in 0..per_block {
+            flow.advance(k, ((b * per_block + n) as f64) * step, step)?;
+            sum.add(flow.loads());
+        }
+        means.push(sum.scaled(1.0 / (per_block as f64 * q * span)));
     }
-    Ok(sum.scaled(1.0 / (steps as f64 * q * span)))
+    Ok(means)
 }
 
 #[cfg(test)]

@@ -18,9 +18,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{MapError, MeasureError, bracket, load_map, save_map};
+use super::{MapError, MeasureError, bracket, load_map, measure_blocks, save_map};
 use crate::kinematics::Kinematics;
-use crate::simulation::{FlowSettings, FlowSimulation, Loads, PartLoads};
+use crate::simulation::{FlowSettings, Loads, PartLoads};
 
 /// The beam map's angles of attack (degrees): dense below 4 degrees, where the slope at 0
 /// (Den Hartog's criterion) is read, and on to 20 degrees, past Parkinson & Smith's peak
@@ -120,17 +120,14 @@ impl SectionMap {
     /// is 0 by symmetry; the mean measured there only shows the measurement's noise.
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
         let (i, f) = bracket(&self.angle, alpha.abs());
+        // `bracket` gives f = 0 where there is no upper neighbour.
+        let upper = (i + 1).min(self.points.len() - 1);
         let lateral = |j: usize| if j == 0 { 0.0 } else { self.points[j].lateral };
         let along = |j: usize| self.points[j].along;
-        let at = |value: &dyn Fn(usize) -> f64| {
-            let upper = if i + 1 < self.points.len() {
-                value(i + 1)
-            } else {
-                0.0
-            };
-            (1.0 - f) * value(i) + f * upper
-        };
-        (alpha.signum() * at(&lateral), at(&along))
+        (
+            alpha.signum() * ((1.0 - f) * lateral(i) + f * lateral(upper)),
+            (1.0 - f) * along(i) + f * along(upper),
+        )
     }
 
     /// The slope dCy/dalpha at 0 (per rad) with its standard error: the least-squares fit
@@ -243,30 +240,19 @@ pub fn measure_angle(
     speed: f64,
     alpha: f64,
     develop: f64,
-    (blocks, block): (usize, f64),
+    blocks: (usize, f64),
     step: f64,
 ) -> Result<SectionPoint, MeasureError> {
-    let q = 0.5 * settings.density * speed * speed;
-    let span = settings.span;
     let depth = settings.geometry.reference_length;
     let k = Kinematics {
         speed,
         pitch: alpha,
         ..Kinematics::default()
     };
-    let mut flow = FlowSimulation::new(settings, k, 0.0)?;
-    flow.warm_up(&k, develop)?;
-    let per_block = (block / step).round().max(1.0) as usize;
-    let mut means = Vec::with_capacity(blocks);
-    for b in 0..blocks {
-        let mut sum = Loads::default();
-        for n in 0..per_block {
-            flow.advance(&k, ((b * per_block + n) as f64) * step, step)?;
-            sum.add(flow.loads().body);
-        }
-        let c = sum.scaled(1.0 / (per_block as f64 * q * span));
-        means.push(stream_coefficients(c.fx, c.fz, alpha, depth));
-    }
+    let means: Vec<(f64, f64)> = measure_blocks(settings, &k, develop, blocks, step)?
+        .iter()
+        .map(|c| stream_coefficients(c.body.fx, c.body.fz, alpha, depth))
+        .collect();
     let (lateral, lateral_error) = mean_and_error(means.iter().map(|m| m.0));
     let (along, along_error) = mean_and_error(means.iter().map(|m| m.1));
     Ok(SectionPoint {
