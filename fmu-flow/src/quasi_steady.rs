@@ -56,19 +56,17 @@ pub fn initialize(
     } else {
         PathBuf::from(&params.map_file)
     };
-    if !params.map_file.is_empty() && !file.is_file() {
-        return Err(SlaveError::new(format!(
-            "map_file = {}: no such file",
-            params.map_file
-        )));
-    }
     if !file.is_file() {
-        return Err(SlaveError::new(format!(
-            "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map --configuration {} builds it)",
-            params.configuration,
-            file.display(),
-            params.configuration
-        )));
+        return Err(SlaveError::new(if params.map_file.is_empty() {
+            format!(
+                "model = quasi-steady: configuration {} has no coefficient map ({} is missing; cargo xtask flow-map --configuration {} builds it)",
+                params.configuration,
+                file.display(),
+                params.configuration
+            )
+        } else {
+            format!("map_file = {}: no such file", params.map_file)
+        }));
     }
     if !params.output_dir.is_empty() {
         log.warning("model = quasi-steady solves no flow: output_dir gets no pictures");
