@@ -3,33 +3,8 @@
 
 mod common;
 
-use common::{cosim, stderr};
+use common::{cosim, rows, stderr};
 use e2e::artifacts::{flow_fmu, vehicle_fmu, workspace_root};
-
-/// The named columns of a results CSV, row by row.
-fn columns(csv: &std::path::Path, names: &[&str]) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(csv).expect("results exist");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
-    let index: Vec<usize> = names
-        .iter()
-        .map(|n| {
-            header
-                .iter()
-                .position(|h| h == n)
-                .unwrap_or_else(|| panic!("no {n}"))
-        })
-        .collect();
-    lines
-        .map(|line| {
-            let cells: Vec<&str> = line.split(',').collect();
-            index
-                .iter()
-                .map(|&i| cells[i].parse().expect("a number"))
-                .collect()
-        })
-        .collect()
-}
 
 /// Runs `scenario` for 0.2 s on a 70 mm grid with a short warm-up; returns time, speed,
 /// acceleration, wing angle, the flow's wing angle, Fx, Fz and the vehicle's aero_Fx.
@@ -53,7 +28,7 @@ fn run_short(scenario: &str) -> Vec<Vec<f64>> {
         "flow.cache_dir=off",
     ]);
     assert!(output.status.success(), "{scenario}: {}", stderr(&output));
-    columns(
+    rows(
         &out.join("results.csv"),
         &[
             "time",

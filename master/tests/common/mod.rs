@@ -79,8 +79,8 @@ pub fn last_row(csv: &Path) -> Vec<String> {
         .collect()
 }
 
-/// The columns `names` of a results CSV, each as numbers down the rows.
-pub fn columns(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+/// The named columns of a results CSV, row by row.
+pub fn rows(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(csv).unwrap_or_else(|e| panic!("{}: {e}", csv.display()));
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
@@ -93,12 +93,21 @@ pub fn columns(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
                 .unwrap_or_else(|| panic!("{}: no column {n}", csv.display()))
         })
         .collect();
-    let mut columns = vec![Vec::new(); names.len()];
-    for line in lines {
-        let cells: Vec<&str> = line.split(',').collect();
-        for (column, &i) in columns.iter_mut().zip(&index) {
-            column.push(cells[i].parse().expect("a number"));
-        }
-    }
-    columns
+    lines
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            index
+                .iter()
+                .map(|&i| cells[i].parse().expect("a number"))
+                .collect()
+        })
+        .collect()
+}
+
+/// The named columns of a results CSV, each as numbers down the rows.
+pub fn columns(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let rows = rows(csv, names);
+    (0..names.len())
+        .map(|c| rows.iter().map(|row| row[c]).collect())
+        .collect()
 }
