@@ -19,19 +19,23 @@
 //! next to Parkinson & Smith's) and `out/beam/response.json`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 use flow_solver::geometry::beam::{EDGE, LENGTH};
+use flow_solver::geometry::car::source_resources;
 use flow_solver::quasi_steady::map_path;
 use flow_solver::quasi_steady::section::SectionMap;
 use flow_solver::simulation::settings::SEA_LEVEL_DENSITY;
 use flow_solver::validation::galloping::{self, MountedSection, PARKINSON_SMITH_SQUARE};
 use master::chart::{self, Line, Panel};
+use master::load::Overrides;
+use master::sweep::layout::{CaseStatus, Layout};
+use master::system::{System, Value};
 use serde::Serialize;
 
-use crate::beam::{Oscillation, oscillation};
+use crate::beam::oscillation;
 use crate::results::read_columns;
+use crate::sweep_study::cosim_sweep;
 
 /// The rig whose springs the curves are of, relative to the workspace root.
 const RIG: &str = "scenarios/beam-rig.toml";
@@ -56,27 +60,23 @@ const DAMPING_READINGS: [f64; 4] = [0.006, 0.06, 0.6, 6.0];
 /// Longest integration of the quasi-steady equation (s).
 const LONGEST: f64 = 1200.0;
 
-/// The rig's springs from [`RIG`]'s `beam` instance, with the Flow FMU's square in sea-level
-/// air.
+/// The rig's springs from [`RIG`]'s `beam` instance, as `cosim` loads it (the FMUs must be
+/// built), with the Flow FMU's square in sea-level air.
 fn rig(root: &Path) -> Result<MountedSection> {
     let file = root.join(RIG);
-    let text = std::fs::read_to_string(&file)
-        .with_context(|| format!("cannot read {}", file.display()))?;
-    let table: toml::Table =
-        toml::from_str(&text).with_context(|| format!("{} is not TOML", file.display()))?;
-    let beam = table
-        .get("instance")
-        .and_then(|i| i.as_array())
-        .and_then(|list| {
-            list.iter()
-                .find(|i| i.get("name").and_then(|n| n.as_str()) == Some("beam"))
-        })
-        .and_then(|i| i.get("parameters"))
-        .with_context(|| format!("{}: no instance \"beam\" with parameters", file.display()))?;
+    let system = System::load(&file, &Overrides::default())?;
     let value = |name: &str| {
-        beam.get(name)
-            .and_then(|v| v.as_float())
-            .with_context(|| format!("{}: beam.{name} is not a number", file.display()))
+        let path = format!("beam.{name}");
+        system
+            .instances
+            .iter()
+            .flat_map(|i| &i.start_values)
+            .find(|v| v.variable.path == path)
+            .and_then(|v| match v.value {
+                Value::Real(real) => Some(real),
+                _ => None,
+            })
+            .with_context(|| format!("{}: {path} is not set to a number", file.display()))
     };
     Ok(MountedSection {
         mass: value("m")?,
@@ -144,51 +144,41 @@ fn integrated(section: &MountedSection, cy: impl Fn(f64) -> f64 + Copy, speed: f
 
 /// The oscillations of a sweep's finished cases in `dir`, each over its last `window` s,
 /// with the speed each case set (`flow.speed`), in speed order.
-fn sweep_cases(dir: &Path, window: f64, damping: f64) -> Result<Vec<(Point, Oscillation)>> {
+fn sweep_cases(dir: &Path, window: f64, damping: f64) -> Result<Vec<Point>> {
+    let layout = Layout::new(dir);
     let cases = dir.join("cases");
     let entries =
         std::fs::read_dir(&cases).with_context(|| format!("cannot read {}", cases.display()))?;
     let mut points = Vec::new();
     for entry in entries {
-        let case = entry?.path();
-        let record: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(case.join("case.json"))
-                .with_context(|| format!("{}: no case.json", case.display()))?,
-        )
-        .with_context(|| format!("{}/case.json is not JSON", case.display()))?;
-        if record["status"] != "finished" {
-            bail!(
-                "{}: case {} is not finished ({})",
-                dir.display(),
-                record["id"],
-                record["status"]
-            );
+        let id = entry?.file_name().to_string_lossy().into_owned();
+        let record = layout
+            .read_record(&id)
+            .with_context(|| format!("{}: case {id} has no readable record", dir.display()))?;
+        if record.status != CaseStatus::Finished {
+            bail!("{}: case {id} is not finished", dir.display());
         }
-        let speed = record["sets"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|s| s.as_str()?.strip_prefix("flow.speed="))
+        let speed = record
+            .sets
+            .iter()
+            .filter_map(|s| s.strip_prefix("flow.speed="))
             .find_map(|v| v.parse::<f64>().ok())
-            .with_context(|| format!("{}: the case sets no flow.speed", case.display()))?;
-        let csv = case.join("results.csv");
+            .with_context(|| format!("{}: case {id} sets no flow.speed", dir.display()))?;
+        let csv = layout.case_dir(&id).join("results.csv");
         let columns = read_columns(&csv, &["time", "beam.x"])?;
         let end = columns[0].last().copied().unwrap_or(0.0);
         let found = oscillation(&columns[0], &columns[1], end - window)
             .with_context(|| format!("{}", csv.display()))?;
-        points.push((
-            Point {
-                speed_m_s: speed,
-                damping_n_s_m: damping,
-                frequency_hz: found.frequency_hz,
-                amplitude_pp_m: found.amplitude_pp_m,
-                settled: None,
-                growth_s: None,
-            },
-            found,
-        ));
+        points.push(Point {
+            speed_m_s: speed,
+            damping_n_s_m: damping,
+            frequency_hz: found.frequency_hz,
+            amplitude_pp_m: found.amplitude_pp_m,
+            settled: None,
+            growth_s: None,
+        });
     }
-    points.sort_by(|a, b| a.0.speed_m_s.total_cmp(&b.0.speed_m_s));
+    points.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
     Ok(points)
 }
 
@@ -236,44 +226,28 @@ pub fn beam_response(root: &Path, args: &[String]) -> Result<()> {
             args.join(" ")
         ),
     };
+    let cosim = crate::build_fmus_and_cosim(root)?;
     let section = rig(root)?;
-    let map_file = map_path(&root.join("fmu-flow/resources"), "beam");
+    let map_file = map_path(&source_resources(), "beam");
     let map = SectionMap::load(&map_file)?;
     let map_cy = |t: f64| map.coefficients(t.atan()).0;
     let ps_cy = |t: f64| PARKINSON_SMITH_SQUARE.lateral_force_coefficient(t);
     let map_slope = map.slope_at_zero();
-    let cosim = crate::build_fmus_and_cosim(root)?;
 
     let out = root.join(QUASI_STEADY_OUT);
     if out.exists() {
         std::fs::remove_dir_all(&out).with_context(|| format!("cannot clear {}", out.display()))?;
     }
     println!("\ncosim sweep: {QUASI_STEADY_SWEEP}");
-    for action in ["run", "collect"] {
-        let status = Command::new(&cosim)
-            .args(["sweep", action, QUASI_STEADY_SWEEP, "--out"])
-            .arg(&out)
-            .args(if action == "run" {
-                &["--quiet"][..]
-            } else {
-                &[]
-            })
-            .current_dir(root)
-            .status()
-            .with_context(|| format!("cannot start {}", cosim.display()))?;
+    for (action, extra) in [("run", &["--quiet"][..]), ("collect", &[])] {
+        let status = cosim_sweep(root, &cosim, action, QUASI_STEADY_SWEEP, &out, extra)?;
         if !status.success() {
             bail!("cosim sweep {action} {QUASI_STEADY_SWEEP} failed ({status})");
         }
     }
-    let map_quasi_steady: Vec<Point> = sweep_cases(&out, QUASI_STEADY_WINDOW, section.damping)?
-        .into_iter()
-        .map(|(p, _)| p)
-        .collect();
-    let cfd: Vec<Point> = match &cfd_dir {
-        Some(dir) => sweep_cases(dir, CFD_WINDOW, section.damping)?
-            .into_iter()
-            .map(|(p, _)| p)
-            .collect(),
+    let map_quasi_steady = sweep_cases(&out, QUASI_STEADY_WINDOW, section.damping)?;
+    let cfd = match &cfd_dir {
+        Some(dir) => sweep_cases(dir, CFD_WINDOW, section.damping)?,
         None => Vec::new(),
     };
     let speeds: Vec<f64> = map_quasi_steady.iter().map(|p| p.speed_m_s).collect();

@@ -293,7 +293,7 @@ fn read_pairs(csv: &Path, parameter: &str) -> Result<Vec<Pair>> {
 
 /// Runs `cosim sweep <action> <file> --out <dir>` with `extra` options from `root`, its
 /// output going to the terminal; returns how it ended.
-fn cosim_sweep(
+pub(crate) fn cosim_sweep(
     root: &Path,
     cosim: &Path,
     action: &str,
