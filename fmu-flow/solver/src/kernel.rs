@@ -148,44 +148,45 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool>(
     let mut f: Chunk = [[0.0; CHUNK]; 9];
     let mut post: Chunk = [[0.0; CHUNK]; 9];
     let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
+    if len < CHUNK {
+        // A run shorter than a chunk, padded with rest populations (zero deviations).
+        for (direction, &start) in f.iter_mut().zip(starts) {
+            direction[..len].copy_from_slice(&source[start..start + len]);
+        }
+        collide_chunk::<SMAGORINSKY, FORCED>(&f, &mut post, &mut moments, params);
+        for (q, direction) in post.iter().enumerate() {
+            out.populations[q * nx + x0..q * nx + x0 + len].copy_from_slice(&direction[..len]);
+        }
+        for (field, values) in [&mut *out.rho, &mut *out.ux, &mut *out.uy]
+            .into_iter()
+            .zip(&moments)
+        {
+            field[x0..x0 + len].copy_from_slice(&values[..len]);
+        }
+        return;
+    }
+    // Whole chunks; the last one ends at the run's end and overlaps the one before, so no
+    // chunk is partial. The cells of the overlap are computed twice, to the same bits.
     let mut offset = 0;
-    while offset < len {
-        let n = CHUNK.min(len - offset);
-        if n == CHUNK {
-            for (direction, &start) in f.iter_mut().zip(starts) {
-                direction.copy_from_slice(&source[start + offset..start + offset + CHUNK]);
-            }
-        } else {
-            // The rest of the run, padded with rest populations (zero deviations).
-            for (direction, &start) in f.iter_mut().zip(starts) {
-                direction.fill(0.0);
-                direction[..n].copy_from_slice(&source[start + offset..start + offset + n]);
-            }
+    loop {
+        for (direction, &start) in f.iter_mut().zip(starts) {
+            direction.copy_from_slice(&source[start + offset..start + offset + CHUNK]);
         }
         collide_chunk::<SMAGORINSKY, FORCED>(&f, &mut post, &mut moments, params);
         let x = x0 + offset;
-        if n == CHUNK {
-            for (q, direction) in post.iter().enumerate() {
-                out.populations[q * nx + x..q * nx + x + CHUNK].copy_from_slice(direction);
-            }
-            for (field, values) in [&mut *out.rho, &mut *out.ux, &mut *out.uy]
-                .into_iter()
-                .zip(&moments)
-            {
-                field[x..x + CHUNK].copy_from_slice(values);
-            }
-        } else {
-            for (q, direction) in post.iter().enumerate() {
-                out.populations[q * nx + x..q * nx + x + n].copy_from_slice(&direction[..n]);
-            }
-            for (field, values) in [&mut *out.rho, &mut *out.ux, &mut *out.uy]
-                .into_iter()
-                .zip(&moments)
-            {
-                field[x..x + n].copy_from_slice(&values[..n]);
-            }
+        for (q, direction) in post.iter().enumerate() {
+            out.populations[q * nx + x..q * nx + x + CHUNK].copy_from_slice(direction);
         }
-        offset += n;
+        for (field, values) in [&mut *out.rho, &mut *out.ux, &mut *out.uy]
+            .into_iter()
+            .zip(&moments)
+        {
+            field[x..x + CHUNK].copy_from_slice(values);
+        }
+        if offset + CHUNK == len {
+            return;
+        }
+        offset = (offset + CHUNK).min(len - CHUNK);
     }
 }
 
@@ -443,19 +444,24 @@ mod tests {
     }
 
     /// The run kernel as dispatched (the widest SIMD the CPU has) gives the same bits as the
-    /// baseline chunk collision, over a run with a partial last chunk.
+    /// baseline chunk collision, over a run that ends in an overlapping chunk and over a run
+    /// shorter than a chunk.
     #[test]
     fn the_dispatched_run_kernel_matches_the_baseline_bit_for_bit() {
         let relaxation = Relaxation {
             tau: 0.52,
             smagorinsky: 0.1,
         };
-        for force in [(0.0, 0.0), (1e-4, -2e-4)] {
+        for (force, len) in [
+            ((0.0, 0.0), 3 * CHUNK - 5),
+            ((1e-4, -2e-4), 3 * CHUNK - 5),
+            ((1e-4, -2e-4), CHUNK - 3),
+        ] {
             let params = Params::new(relaxation, force);
             let mut noise = Noise(0x2545_f491_4f6c_dd1d);
             let chunks: Vec<Chunk> = (0..3).map(|_| random_chunk(&mut noise)).collect();
             // One row of `nx` cells whose direction q is the chunks' direction q, end to end.
-            let (len, x0) = (3 * CHUNK - 5, 2);
+            let x0 = 2;
             let nx = len + 4;
             let mut source = vec![0.0f32; 9 * nx];
             for (q, direction) in source.chunks_mut(nx).enumerate() {
@@ -485,7 +491,7 @@ mod tests {
                 } else {
                     collide_chunk::<true, false>(chunk, &mut post, &mut moments, &params);
                 }
-                for i in 0..CHUNK.min(len - c * CHUNK) {
+                for i in 0..CHUNK.min(len.saturating_sub(c * CHUNK)) {
                     let x = x0 + c * CHUNK + i;
                     for (q, direction) in post.iter().enumerate() {
                         assert_eq!(populations[q * nx + x].to_bits(), direction[i].to_bits());

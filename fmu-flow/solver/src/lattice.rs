@@ -801,51 +801,61 @@ impl Lattice {
         let first = nx.saturating_sub(1 + sponge.width);
         let inlet_end = sponge.inlet_width.min(first);
         let (far, inlet, cells) = (self.sponge_velocity, &self.inlet_velocity, &self.cells);
-        // Row by row, in parallel: each row has one far-field state, so its target populations
-        // are computed once; the columns go in blocks, direction by direction, so the loops
-        // run along contiguous memory and vectorize.
+        // Row by row (in parallel on a large lattice, as the step): each row has one far-field
+        // state, so its target populations are computed once; the columns go in blocks,
+        // direction by direction, so the loops run along contiguous memory and vectorize.
         const BLOCK: usize = 64;
-        self.populations
-            .par_chunks_mut(9 * nx)
-            .zip(self.rho.par_chunks_mut(nx))
-            .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
-            .enumerate()
-            .for_each(|(y, ((populations, rho), (ux, uy)))| {
-                let (ux_far, uy_far) = far.unwrap_or(inlet[y]);
-                let target: [f64; 9] =
-                    std::array::from_fn(|q| equilibrium(q, 1.0, ux_far, uy_far) - WEIGHTS[q]);
-                for layer in [0..inlet_end, first..nx] {
-                    for start in layer.clone().step_by(BLOCK) {
-                        let len = BLOCK.min(layer.end - start);
-                        let mut rate = [0.0f64; BLOCK];
-                        for (i, rate) in rate[..len].iter_mut().enumerate() {
-                            if cells[y * nx + start + i] == Cell::Fluid {
-                                *rate = sponge.rate(start + i, nx);
-                            }
+        let absorb_row = |(y, ((populations, rho), (ux, uy))): RowSlices| {
+            let (ux_far, uy_far) = far.unwrap_or(inlet[y]);
+            let target: [f64; 9] =
+                std::array::from_fn(|q| equilibrium(q, 1.0, ux_far, uy_far) - WEIGHTS[q]);
+            for layer in [0..inlet_end, first..nx] {
+                for start in layer.clone().step_by(BLOCK) {
+                    let len = BLOCK.min(layer.end - start);
+                    let mut rate = [0.0f64; BLOCK];
+                    for (i, rate) in rate[..len].iter_mut().enumerate() {
+                        if cells[y * nx + start + i] == Cell::Fluid {
+                            *rate = sponge.rate(start + i, nx);
                         }
-                        let (mut drho, mut jx, mut jy) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
-                        for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
-                            let row = &mut populations[q * nx + start..q * nx + start + len];
-                            for (i, value) in row.iter_mut().enumerate() {
-                                let deviation = *value as f64;
-                                let relaxed = deviation - rate[i] * (deviation - target[q]);
-                                *value = flush_tiny(relaxed as f32);
-                                drho[i] += relaxed;
-                                jx[i] += cx as f64 * relaxed;
-                                jy[i] += cy as f64 * relaxed;
-                            }
+                    }
+                    let (mut drho, mut jx, mut jy) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+                    for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
+                        let row = &mut populations[q * nx + start..q * nx + start + len];
+                        for (i, value) in row.iter_mut().enumerate() {
+                            let deviation = *value as f64;
+                            let relaxed = deviation - rate[i] * (deviation - target[q]);
+                            *value = flush_tiny(relaxed as f32);
+                            drho[i] += relaxed;
+                            jx[i] += cx as f64 * relaxed;
+                            jy[i] += cy as f64 * relaxed;
                         }
-                        for i in 0..len {
-                            if rate[i] > 0.0 {
-                                let density = 1.0 + drho[i];
-                                rho[start + i] = density as f32;
-                                ux[start + i] = (jx[i] / density) as f32;
-                                uy[start + i] = (jy[i] / density) as f32;
-                            }
+                    }
+                    for i in 0..len {
+                        if rate[i] > 0.0 {
+                            let density = 1.0 + drho[i];
+                            rho[start + i] = density as f32;
+                            ux[start + i] = (jx[i] / density) as f32;
+                            uy[start + i] = (jy[i] / density) as f32;
                         }
                     }
                 }
-            });
+            }
+        };
+        if self.cells.len() >= PARALLEL_CELLS {
+            self.populations
+                .par_chunks_mut(9 * nx)
+                .zip(self.rho.par_chunks_mut(nx))
+                .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
+                .enumerate()
+                .for_each(absorb_row);
+        } else {
+            self.populations
+                .chunks_mut(9 * nx)
+                .zip(self.rho.chunks_mut(nx))
+                .zip(self.ux.chunks_mut(nx).zip(self.uy.chunks_mut(nx)))
+                .enumerate()
+                .for_each(absorb_row);
+        }
     }
 
     /// The non-equilibrium stress `sum_i c_i c_i (f_i - f_i^eq)` (xx, yy, xy) of cell `(x, y)`
