@@ -29,17 +29,21 @@
 //! the median; the triad, likewise, is the best of six passes, so best is compared with
 //! best.
 //!
-//! Usage: throughput [--steps N] (default 100 steps per thread count).
+//! Usage: throughput [--steps N] [--side N] (default 100 steps per thread count, a lattice of
+//! 1000 x 1000; a side of 200 to 300 fits the caches and shows what the kernel does when
+//! memory does not bound it).
 
 use std::time::Instant;
 
 use flow_solver::body::{Body, Shape};
 use flow_solver::collision::Relaxation;
+use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
 use flow_solver::lattice::Lattice;
+use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
 use flow_solver::refinement::{Grid, Region};
+use flow_solver::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::validation::square::square_cylinder;
 use rayon::prelude::*;
-
-const SIDE: usize = 1000;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -53,9 +57,19 @@ fn main() {
         },
         None => 100,
     };
+    let side = match args.iter().position(|a| a == "--side") {
+        Some(i) => match args.get(i + 1).and_then(|n| n.parse::<usize>().ok()) {
+            Some(n) if n >= 80 => n,
+            _ => {
+                eprintln!("--side needs a whole number of at least 80");
+                std::process::exit(2);
+            }
+        },
+        None => 1000,
+    };
     let bytes_per_update = (18 * 4 + 3 * 4) as f64;
     println!(
-        "flow lattice {SIDE} x {SIDE}, recursive regularized + Smagorinsky, one moving cylinder, {steps} steps"
+        "flow lattice {side} x {side}, recursive regularized + Smagorinsky, one moving cylinder, {steps} steps"
     );
     println!("kernel traffic: {bytes_per_update} B per cell update");
     println!(
@@ -69,6 +83,7 @@ fn main() {
         "best %",
         "median %"
     );
+    let mut squares = Vec::new();
     for threads in [1, 2] {
         let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
             Ok(pool) => pool,
@@ -77,19 +92,29 @@ fn main() {
                 std::process::exit(1);
             }
         };
-        let (at_rest, in_stream, refined, bandwidth) = pool.install(|| {
+        let (at_rest, in_stream, refined, car, square, bandwidth) = pool.install(|| {
             (
-                lattice_mlups(steps, 0.0),
-                lattice_mlups(steps, 0.05),
-                refined_mlups(steps),
+                lattice_mlups(side, steps, 0.0),
+                lattice_mlups(side, steps, 0.05),
+                refined_mlups(side, steps),
+                car_mlups(steps),
+                square_seconds_per_convective_time(),
                 triad_bandwidth(),
             )
         });
+        let (car, square) = match (car, square) {
+            (Ok(car), Ok(square)) => (car, square),
+            (Err(error), _) | (_, Err(error)) => {
+                eprintln!("cannot run the flow: {error}");
+                std::process::exit(1);
+            }
+        };
         let limit = bandwidth / bytes_per_update / 1e6;
         for (case, (best, median)) in [
             ("towed, fluid at rest", at_rest),
             ("heaving in a stream", in_stream),
             ("heaving, 2 levels", refined),
+            ("car braking, 4 levels", car),
         ] {
             println!(
                 "{threads:>8} {case:>20} {best:>12.1} {median:>12.1} {:>11.2} {limit:>12.1} {:>8.1}% {:>8.1}%",
@@ -98,27 +123,84 @@ fn main() {
                 100.0 * median / limit
             );
         }
+        squares.push((threads, square));
     }
+    for (threads, seconds) in squares {
+        println!(
+            "square cylinder at Re 100, 20 cells per edge (validate-flow's case), {threads} thread(s): {seconds:.2} s of wall time per D/U"
+        );
+    }
+    match cars_side_by_side(steps) {
+        Ok(rates) => {
+            let each: Vec<String> = rates.iter().map(|rate| format!("{rate:.1}")).collect();
+            println!(
+                "car braking, two runs side by side on one thread each: {} MLUPS (median), {:.1} together",
+                each.join(" and "),
+                rates.iter().sum::<f64>()
+            );
+        }
+        Err(error) => {
+            eprintln!("cannot run the car twice side by side: {error}");
+            std::process::exit(1);
+        }
+    }
+}
+
+/// The median MLUPS of two runs of [`car_mlups`] at the same time, each on a thread pool of
+/// its own with one thread: what two scenarios or two sweep cases on two cores get.
+fn cars_side_by_side(steps: usize) -> anyhow::Result<Vec<f64>> {
+    let run = || -> anyhow::Result<f64> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+        Ok(pool.install(|| car_mlups(steps))?.1)
+    };
+    std::thread::scope(|scope| {
+        let runs = [scope.spawn(run), scope.spawn(run)];
+        runs.into_iter()
+            .map(|handle| match handle.join() {
+                Ok(result) => result,
+                Err(_) => anyhow::bail!("a run of the car panicked"),
+            })
+            .collect()
+    })
+}
+
+/// Convective times (D/U) the square cylinder is timed over: developing from rest (its
+/// cost per step does not depend on the state of the flow).
+const SQUARE_CONVECTIVE_TIMES: f64 = 3.0;
+
+/// Wall seconds per convective time D/U of `validate-flow`'s square cylinder at Re 100 with
+/// 20 cells per edge (lattice Mach 0.1, uniform grid), set-up included, so that the figure
+/// can be set next to other solvers'.
+fn square_seconds_per_convective_time() -> anyhow::Result<f64> {
+    let began = Instant::now();
+    square_cylinder(20, 0, 0.1, None, SQUARE_CONVECTIVE_TIMES - 1.0, 1.0)?;
+    Ok(began.elapsed().as_secs_f64() / SQUARE_CONVECTIVE_TIMES)
 }
 
 /// Steps per timed block.
 const BLOCK: usize = 10;
 
 /// The best and the median MLUPS over blocks of [`BLOCK`] production steps (`steps` in all,
-/// after two untimed ones) with a cylinder of radius 50 moved every step: towed across fluid
-/// at rest at 0.05 when `stream` is 0, else heaving across at 0.01 in a periodic stream of
-/// `stream` (lattice units).
-fn lattice_mlups(steps: usize, stream: f64) -> (f64, f64) {
-    let mut lattice = stream_lattice(SIDE, 0.52, stream);
+/// after two untimed ones) on a `side` x `side` lattice with a cylinder of radius `side / 20`
+/// moved every step: towed across fluid at rest at 0.05 when `stream` is 0, else heaving
+/// across at 0.01 in a periodic stream of `stream` (lattice units).
+fn lattice_mlups(side: usize, steps: usize, stream: f64) -> (f64, f64) {
+    let mut lattice = stream_lattice(side, 0.52, stream);
     let velocity = if stream == 0.0 {
         (0.05, 0.0)
     } else {
         (0.0, 0.01)
     };
-    let start = (300.0, 500.3);
+    let scale = side as f64 / 1000.0;
+    let start = (300.0 * scale, 500.0 * scale + 0.3);
     lattice.add_body(Body {
         velocity,
-        ..Body::at(Shape::Circle { radius: 50.0 }, start)
+        ..Body::at(
+            Shape::Circle {
+                radius: 50.0 * scale,
+            },
+            start,
+        )
     });
     // Two untimed steps, so that both population buffers have been written once: the first
     // write to each page of a fresh allocation faults it in (20-40 ms for the 36 MB buffer
@@ -140,16 +222,18 @@ fn lattice_mlups(steps: usize, stream: f64) -> (f64, f64) {
             lattice.move_body(0, position, 0.0, velocity, 0.0);
         }
         let seconds = began.elapsed().as_secs_f64();
-        rates.push((SIDE * SIDE * BLOCK) as f64 / seconds / 1e6);
+        rates.push((side * side * BLOCK) as f64 / seconds / 1e6);
     }
     std::hint::black_box(&lattice.body_loads);
     best_and_median(rates)
 }
 
 /// The best and the median MLUPS (updates of all levels) over blocks of [`BLOCK`] root steps
-/// of the cylinder heaving across a stream of 0.05 inside two nested refined blocks.
-fn refined_mlups(steps: usize) -> (f64, f64) {
-    let side = SIDE / 2;
+/// of the cylinder heaving across a stream of 0.05 inside two nested refined blocks, on a
+/// root lattice of `side / 2` x `side / 2`.
+fn refined_mlups(side: usize, steps: usize) -> (f64, f64) {
+    let scale = side as f64 / 1000.0;
+    let side = side / 2;
     let mut grid = Grid::new(stream_lattice(side, 0.51, 0.05));
     let quarter = side / 4;
     let region = Region {
@@ -160,10 +244,15 @@ fn refined_mlups(steps: usize) -> (f64, f64) {
     };
     let middle = grid.refine(0, region).expect("the block fits");
     let inner = grid.refine(middle, region).expect("the block fits");
-    let (velocity, start) = ((0.0, 0.01), (200.0, 250.3));
+    let (velocity, start) = ((0.0, 0.01), (200.0 * scale, 250.0 * scale + 0.3));
     grid.lattice_mut(inner).add_body(Body {
         velocity,
-        ..Body::at(Shape::Circle { radius: 50.0 }, start)
+        ..Body::at(
+            Shape::Circle {
+                radius: 50.0 * scale,
+            },
+            start,
+        )
     });
     grid.step();
     grid.step();
@@ -184,6 +273,40 @@ fn refined_mlups(steps: usize) -> (f64, f64) {
         rates.push((updates * BLOCK) as f64 / seconds / 1e6);
     }
     best_and_median(rates)
+}
+
+/// The car's communication step in the braking study (s).
+const CAR_STEP: f64 = 0.005;
+
+/// The best and the median MLUPS (updates of all levels) over communication steps of the
+/// Flow FMU's car on its default grid and refinement through the start of the prescribed
+/// stop (wing swinging out, body diving), `steps` lattice steps of the base level in all
+/// (rounded up to whole communication steps). The flow starts undeveloped: the cost per
+/// update depends on the geometry (the cells next to the parts, the levels' interfaces), not
+/// on the state of the flow.
+fn car_mlups(steps: usize) -> anyhow::Result<(f64, f64)> {
+    let car = CarDesign::load(&source_resources())?;
+    let settings = FlowSettings::in_air(
+        car.geometry(car.design_cg),
+        DEFAULT_RESOLUTION,
+        car.effective_width,
+        SPEED,
+    );
+    let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, CAR_STEP), 0.0)?;
+    let per_base_step = flow.grid().updates_per_step() as f64;
+    let base_steps = (CAR_STEP / flow.scaling().dt).round();
+    let mut rates = Vec::new();
+    for n in 0..(steps as f64 / base_steps).ceil().max(2.0) as usize {
+        let t = n as f64 * CAR_STEP;
+        let began = Instant::now();
+        flow.advance(&prescribed_stop(t, CAR_STEP), t, CAR_STEP)?;
+        let seconds = began.elapsed().as_secs_f64();
+        // The first step pays for first touches of the buffers.
+        if n > 0 {
+            rates.push(per_base_step * base_steps / seconds / 1e6);
+        }
+    }
+    Ok(best_and_median(rates))
 }
 
 /// A periodic `side` x `side` lattice streaming at `stream` along x, with the production
