@@ -1,6 +1,7 @@
 //! `cargo xtask braking [--resolution DX | --quasi-steady]`: the study's emergency stop,
 //! scenario A (wing stationary) and B (wing swinging into its air-brake position), each the
-//! Vehicle FMU coupled with the Flow FMU's CFD by `cosim`. Prints scenario A next to the
+//! Vehicle FMU coupled with the Flow FMU's CFD by `cosim`, the two runs side by side on a core
+//! each (each run's output in its directory's `cosim.log`). Prints scenario A next to the
 //! experiment and B next to A, and writes into `out/braking/`: each run's directory
 //! (`results.csv`, `run.json`, flow snapshots in `flow/`), `summary.json` and the plots.
 //! `--quasi-steady` runs the scenarios' quasi-steady variants instead (the Flow FMU's
@@ -10,8 +11,9 @@ pub mod figures;
 pub mod plots;
 pub mod report;
 
-use std::path::Path;
-use std::time::Instant;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use master::chart::RGBColor;
@@ -103,21 +105,61 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
     } else {
         "out/braking"
     });
+    let dirs: Vec<PathBuf> = SCENARIOS.iter().map(|s| out.join(s.key)).collect();
+    let systems: Vec<&str> = SCENARIOS
+        .iter()
+        .map(|s| {
+            if options.quasi_steady {
+                s.quasi_steady
+            } else {
+                s.system
+            }
+        })
+        .collect();
+    let threads =
+        (std::thread::available_parallelism().map_or(1, |n| n.get()) / SCENARIOS.len()).max(1);
+    println!(
+        "\ncosim: {} and {} side by side, {threads} thread(s) each",
+        SCENARIOS[0].label, SCENARIOS[1].label
+    );
+    let children = SCENARIOS
+        .iter()
+        .zip(&systems)
+        .zip(&dirs)
+        .map(|((scenario, system), dir)| {
+            start_scenario(root, &cosim, system, dir, &options, threads)
+                .with_context(|| format!("{}: cannot start {system}", scenario.label))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let finished = wait_all(children)?;
+    let mut failures = Vec::new();
+    for ((scenario, system), (dir, (status, seconds))) in SCENARIOS
+        .iter()
+        .zip(&systems)
+        .zip(dirs.iter().zip(&finished))
+    {
+        let log = dir.join(LOG);
+        println!(
+            "\n{} ({system}): {seconds:.1} s of wall time",
+            scenario.label
+        );
+        print!("{}", std::fs::read_to_string(&log).unwrap_or_default());
+        if !status.success() {
+            failures.push(format!(
+                "{}: `cosim run {system}` failed ({status}); its output is in {}",
+                scenario.label,
+                log.display()
+            ));
+        }
+    }
+    if !failures.is_empty() {
+        bail!("{}", failures.join("\n"));
+    }
     let mut runs = Vec::new();
-    for scenario in &SCENARIOS {
-        let dir = out.join(scenario.key);
-        let system = if options.quasi_steady {
-            scenario.quasi_steady
-        } else {
-            scenario.system
-        };
-        println!("\ncosim: {} ({system})", scenario.label);
-        let started = Instant::now();
-        run_scenario(root, &cosim, system, &dir, &options)?;
+    for dir in &dirs {
         if !options.quasi_steady {
             prune_snapshots(&dir.join("flow"))?;
         }
-        println!("  {:.0} s of wall time", started.elapsed().as_secs_f64());
         let csv = dir.join("results.csv");
         let run = Trajectory::from_csv(&csv)?;
         let figures = BrakingFigures::of(&run).with_context(|| format!("{}", csv.display()))?;
@@ -160,19 +202,29 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// Runs one system file with `cosim` into `dir`, with the CFD flow's snapshots in `dir/flow`.
-fn run_scenario(
+/// The file in each scenario's directory that holds what its `cosim run` printed.
+const LOG: &str = "cosim.log";
+
+/// Starts `cosim run` of one system file into `dir` (with the CFD flow's snapshots in
+/// `dir/flow`) on `threads` threads, its output going to `dir/`[`LOG`].
+///
+/// The two scenarios run side by side because one run of the car's refined grid gains next
+/// to nothing from a second thread (its lattices are small and their steps short), while two
+/// runs on a core each take the time of one (`docs/performance.md`).
+fn start_scenario(
     root: &Path,
     cosim: &Path,
     system: &str,
     dir: &Path,
     options: &Options,
-) -> Result<()> {
+    threads: usize,
+) -> Result<(Child, Instant)> {
     let flow_dir = dir.join("flow");
     if flow_dir.exists() {
         std::fs::remove_dir_all(&flow_dir)
             .with_context(|| format!("cannot clear {}", flow_dir.display()))?;
     }
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut sets = Vec::new();
     if !options.quasi_steady {
         sets.push(format!("flow.output_dir={}", flow_dir.display()));
@@ -181,12 +233,39 @@ fn run_scenario(
     if let Some(dx) = options.resolution {
         sets.push(format!("flow.resolution={dx}"));
     }
-    let dir_text = dir.to_string_lossy();
-    let mut args = vec!["run", system, "--out", &dir_text];
+    let log_path = dir.join(LOG);
+    let log = std::fs::File::create(&log_path)
+        .with_context(|| format!("cannot create {}", log_path.display()))?;
+    let mut command = Command::new(cosim);
+    command
+        .current_dir(root)
+        .args(["run", system, "--quiet", "--out"])
+        .arg(dir);
     for set in &sets {
-        args.extend(["--set", set]);
+        command.args(["--set", set]);
     }
-    crate::run(root, &cosim.to_string_lossy(), &args, &[])
+    let child = command
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .stdout(log.try_clone()?)
+        .stderr(log)
+        .spawn()?;
+    Ok((child, Instant::now()))
+}
+
+/// Waits for every child; returns each one's exit status and wall time (s), in order.
+fn wait_all(mut children: Vec<(Child, Instant)>) -> Result<Vec<(ExitStatus, f64)>> {
+    let mut finished: Vec<Option<(ExitStatus, f64)>> = vec![None; children.len()];
+    while finished.iter().any(Option::is_none) {
+        for ((child, started), done) in children.iter_mut().zip(&mut finished) {
+            if done.is_none()
+                && let Some(status) = child.try_wait()?
+            {
+                *done = Some((status, started.elapsed().as_secs_f64()));
+            }
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    Ok(finished.into_iter().flatten().collect())
 }
 
 /// Deletes the flow snapshots not in [`SNAPSHOTS_KEPT`].
@@ -206,4 +285,21 @@ fn prune_snapshots(dir: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wait_all_returns_each_childs_status_in_order_whichever_ends_first() {
+        let start = |script: &str| {
+            let child = Command::new("sh").args(["-c", script]).spawn().unwrap();
+            (child, Instant::now())
+        };
+        let finished = wait_all(vec![start("sleep 0.3; exit 3"), start("exit 0")]).unwrap();
+        assert_eq!(finished[0].0.code(), Some(3));
+        assert_eq!(finished[1].0.code(), Some(0));
+        assert!(finished[0].1 >= 0.3 && finished[1].1 < finished[0].1);
+    }
 }
