@@ -534,6 +534,22 @@ impl Lattice {
         self.populations[(y * 9 + q) * self.nx + x] = value;
     }
 
+    /// The post-collision deviations of every cell, population `q` of cell `(x, y)` at
+    /// `(y * 9 + q) * nx + x`: for the level coupling's precomputed copies.
+    pub(crate) fn population_buffer(&self) -> &[f32] {
+        &self.populations
+    }
+
+    /// See [`Lattice::population_buffer`].
+    pub(crate) fn population_buffer_mut(&mut self) -> &mut [f32] {
+        &mut self.populations
+    }
+
+    /// Every cell's kind, cell `(x, y)` at `y * nx + x`.
+    pub(crate) fn cell_buffer(&self) -> &[Cell] {
+        &self.cells
+    }
+
     /// Overwrites the density and velocity reported for `(x, y)` (lattice units).
     pub(crate) fn set_moments(&mut self, x: usize, y: usize, moments: Moments) {
         let cell = y * self.nx + x;

@@ -35,9 +35,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::collision::{Moments, Relaxation, VELOCITIES};
+use crate::collision::{Relaxation, VELOCITIES};
 use crate::lattice::{Cell, Lattice};
 use crate::wall_function::Road;
+
+mod handover;
+
+use handover::{CoalescePlan, ExplodePlan};
 
 /// A rectangle of a parent block's cells, half-open: `x0 <= x < x1`, `y0 <= y < y1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -121,6 +125,13 @@ pub struct Block {
     load_sum: Vec<(f64, f64, f64)>,
     /// This block's steps since the last root step began.
     load_steps: u32,
+    /// The explosion's copies into this block, built at its first explosion (a function of
+    /// the region and the lattices' sizes, so not saved).
+    #[serde(skip)]
+    explode_plan: Option<ExplodePlan>,
+    /// The coalescence's copies out of this block, built at its first coalescence.
+    #[serde(skip)]
+    coalesce_plan: Option<CoalescePlan>,
 }
 
 impl Block {
@@ -185,6 +196,8 @@ impl Grid {
                 feeds: Vec::new(),
                 load_sum: Vec::new(),
                 load_steps: 0,
+                explode_plan: None,
+                coalesce_plan: None,
             }],
             children: vec![Vec::new()],
         }
@@ -295,6 +308,8 @@ impl Grid {
             feeds: Vec::new(),
             load_sum: Vec::new(),
             load_steps: 0,
+            explode_plan: None,
+            coalesce_plan: None,
         };
         block.lattice.wall_collision = coarse.wall_collision;
         // Every fine cell takes its coarse cell's kind and state; the ring around the region
@@ -406,26 +421,16 @@ impl Grid {
 
     /// Fills block `child`'s ghost cells from its parent's post-collision populations for
     /// the child's first (`substep` 0) or second (1) step of the parent's step.
-    fn explode(&mut self, child: usize, substep: i64) {
+    fn explode(&mut self, child: usize, substep: usize) {
         let parent = self.blocks[child]
             .parent
             .expect("a refined block has a parent");
         let (coarse, fine) = two_blocks(&mut self.blocks, parent, child);
-        for &(i, j) in &fine.ghosts {
-            let home = fine.parent_cell(i as i64, j as i64);
-            for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
-                let behind = fine.parent_cell(
-                    i as i64 - substep * cx as i64,
-                    j as i64 - substep * cy as i64,
-                );
-                // Directions that point out of the block are never streamed from a ghost:
-                // any value does; the home cell's keeps them finite.
-                let usable = !fine.region.contains(behind.0, behind.1)
-                    && coarse.lattice.cell(behind.0 as usize, behind.1 as usize) == Cell::Fluid;
-                let (x, y) = if usable { behind } else { home };
-                let value = coarse.lattice.population(x as usize, y as usize, q);
-                fine.lattice.set_population(i, j, q, value);
-            }
+        if fine.explode_plan.is_none() {
+            fine.explode_plan = Some(ExplodePlan::new(fine, coarse.lattice.nx()));
+        }
+        if let Some(plan) = &fine.explode_plan {
+            plan.apply(substep, &coarse.lattice, &mut fine.lattice);
         }
     }
 
@@ -437,59 +442,11 @@ impl Grid {
             .parent
             .expect("a refined block has a parent");
         let (coarse, fine) = two_blocks(&mut self.blocks, parent, child);
-        for &(x, y) in &fine.feeds {
-            for (q, &(cx, cy)) in VELOCITIES.iter().enumerate().skip(1) {
-                let target = (x as i64 + cx as i64, y as i64 + cy as i64);
-                let read = match coarse.lattice.cell(target.0 as usize, target.1 as usize) {
-                    Cell::Fluid => true,
-                    // A slip wall (the road) mirrors what reaches it into the fluid cell
-                    // beside the target, which reads it from this cell.
-                    Cell::SlipWall => {
-                        !fine.region.contains(target.0, y as i64)
-                            && coarse.lattice.cell(target.0 as usize, y) == Cell::Fluid
-                    }
-                    _ => false,
-                };
-                if fine.region.contains(target.0, target.1) || !read {
-                    continue;
-                }
-                let mut sum = 0.0f64;
-                for (a, b) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    let (i, j) = fine.child_cell(x, y, a, b);
-                    let next = (
-                        (i as i64 + cx as i64) as usize,
-                        (j as i64 + cy as i64) as usize,
-                    );
-                    // Leaves in the first step unless the next fine cell is fluid, which
-                    // collides it and sends it out in the second.
-                    let leaves_second = fine.lattice.cell(next.0, next.1) == Cell::Fluid;
-                    match (pass, leaves_second) {
-                        (Pass::BeforeFirstStep, false) => {
-                            sum += fine.lattice.population(i, j, q) as f64
-                        }
-                        (Pass::AfterFirstStep, true) => {
-                            sum += fine.lattice.population(next.0, next.1, q) as f64
-                        }
-                        _ => {}
-                    }
-                }
-                let value = match pass {
-                    Pass::BeforeFirstStep => 0.25 * sum,
-                    Pass::AfterFirstStep => coarse.lattice.population(x, y, q) as f64 + 0.25 * sum,
-                };
-                coarse.lattice.set_population(x, y, q, value as f32);
-            }
-            if pass == Pass::AfterFirstStep {
-                let mut mean = Moments::default();
-                for (a, b) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    let (i, j) = fine.child_cell(x, y, a, b);
-                    let m = fine.lattice.moments(i, j);
-                    mean.rho += 0.25 * m.rho;
-                    mean.ux += 0.25 * m.ux;
-                    mean.uy += 0.25 * m.uy;
-                }
-                coarse.lattice.set_moments(x, y, mean);
-            }
+        if fine.coalesce_plan.is_none() {
+            fine.coalesce_plan = Some(CoalescePlan::new(fine, coarse.lattice.nx()));
+        }
+        if let Some(plan) = &fine.coalesce_plan {
+            plan.apply(pass, &mut coarse.lattice, &fine.lattice);
         }
     }
 
