@@ -763,15 +763,21 @@ impl Lattice {
         }
         let row = |y: usize| &self.cells[y * nx..(y + 1) * nx];
         let (below, here, above) = (row((y + ny - 1) % ny), row(y), row((y + 1) % ny));
-        let open = |cell: &Cell| cell.is_open();
+        // Whether column x's three cells (below, here, above) are all open: a cell is
+        // interior when it is linkless fluid and its column and the two beside it are open.
+        let column_open = |x: usize| below[x].is_open() && here[x].is_open() && above[x].is_open();
         let links = &self.links;
-        let interior = |x: usize| {
-            here[x] == Cell::Fluid
-                && !links.has_links(y * nx + x)
-                && open(&here[x - 1])
-                && open(&here[x + 1])
-                && below[x - 1..=x + 1].iter().all(open)
-                && above[x - 1..=x + 1].iter().all(open)
+        let mut open_before = column_open(lo - 1);
+        let mut open_here = column_open(lo);
+        let mut interior = |x: usize| {
+            let open_after = column_open(x + 1);
+            let result = open_before
+                && open_here
+                && open_after
+                && here[x] == Cell::Fluid
+                && !links.has_links(y * nx + x);
+            (open_before, open_here) = (open_here, open_after);
+            result
         };
         let old = &self.runs[y];
         let mut runs = std::mem::take(&mut self.spare_runs);
