@@ -1,0 +1,75 @@
+//! The car's flow for a few communication steps from rest, as a target for profilers and as
+//! a check that a change to the solver kept its bits: the Flow FMU's car on its default grid
+//! and refinement through the start of the prescribed stop (the wing swinging out, the body
+//! diving), then the wall time, the rate in million cell updates per second (every level's
+//! updates) and the loads with every digit.
+//!
+//! Usage: car_profile [communication steps] [threads] (defaults: 12 steps of 5 ms, 1 thread).
+//! The first step is not timed; the loads are those after the last. Under
+//! `valgrind --tool=callgrind` it counts instructions per function, which do not scatter
+//! from run to run as the VM's wall times do (`docs/performance.md`).
+
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::simulation::{FlowSettings, FlowSimulation};
+
+/// The braking study's communication step (s).
+const STEP: f64 = 0.005;
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let number = |index: usize, default: usize, what: &str| -> anyhow::Result<usize> {
+        match args.get(index) {
+            None => Ok(default),
+            Some(text) => text
+                .parse::<usize>()
+                .ok()
+                .filter(|&n| n > 0)
+                .with_context(|| format!("{what} must be a positive whole number, not {text}")),
+        }
+    };
+    let steps = number(0, 12, "the number of communication steps")?;
+    let threads = number(1, 1, "the number of threads")?;
+    if steps < 2 {
+        bail!("at least 2 communication steps: the first is not timed");
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    pool.install(|| {
+        let car = CarDesign::load(&source_resources())?;
+        let settings = FlowSettings::in_air(
+            car.geometry(car.design_cg),
+            DEFAULT_RESOLUTION,
+            car.effective_width,
+            SPEED,
+        );
+        let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, STEP), 0.0)?;
+        flow.advance(&prescribed_stop(0.0, STEP), 0.0, STEP)?;
+        let began = Instant::now();
+        for n in 1..steps {
+            let t = n as f64 * STEP;
+            flow.advance(&prescribed_stop(t, STEP), t, STEP)?;
+        }
+        let seconds = began.elapsed().as_secs_f64();
+        let base_steps = (STEP / flow.scaling().dt).round();
+        let updates = flow.grid().updates_per_step() as f64 * base_steps * (steps - 1) as f64;
+        let loads = flow.loads().total();
+        println!(
+            "{} communication steps on {threads} thread(s): {seconds:.2} s after the first, {:.2} MLUPS",
+            steps,
+            updates / seconds / 1e6
+        );
+        println!(
+            "loads after {:.3} s: Fx {:?} N, Fz {:?} N, My {:?} N m",
+            steps as f64 * STEP,
+            loads.fx,
+            loads.fz,
+            loads.my
+        );
+        Ok(())
+    })
+}
