@@ -37,11 +37,11 @@ use std::time::Instant;
 
 use flow_solver::body::{Body, Shape};
 use flow_solver::collision::Relaxation;
-use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
+use flow_solver::geometry::car::DEFAULT_RESOLUTION;
 use flow_solver::lattice::Lattice;
-use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::prescribed_stop::{car_settings, prescribed_stop};
 use flow_solver::refinement::{Grid, Region};
-use flow_solver::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::simulation::FlowSimulation;
 use flow_solver::validation::square::square_cylinder;
 use rayon::prelude::*;
 
@@ -285,13 +285,7 @@ const CAR_STEP: f64 = 0.005;
 /// update depends on the geometry (the cells next to the parts, the levels' interfaces), not
 /// on the state of the flow.
 fn car_mlups(steps: usize) -> anyhow::Result<(f64, f64)> {
-    let car = CarDesign::load(&source_resources())?;
-    let settings = FlowSettings::in_air(
-        car.geometry(car.design_cg),
-        DEFAULT_RESOLUTION,
-        car.effective_width,
-        SPEED,
-    );
+    let settings = car_settings(DEFAULT_RESOLUTION)?;
     let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, CAR_STEP), 0.0)?;
     let per_base_step = flow.grid().updates_per_step() as f64;
     let base_steps = (CAR_STEP / flow.scaling().dt).round();

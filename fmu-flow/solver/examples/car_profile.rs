@@ -12,9 +12,9 @@
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
-use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
-use flow_solver::simulation::{FlowSettings, FlowSimulation};
+use flow_solver::geometry::car::DEFAULT_RESOLUTION;
+use flow_solver::prescribed_stop::{car_settings, prescribed_stop};
+use flow_solver::simulation::FlowSimulation;
 
 /// The braking study's communication step (s).
 const STEP: f64 = 0.005;
@@ -40,13 +40,7 @@ fn main() -> anyhow::Result<()> {
         .num_threads(threads)
         .build()?;
     pool.install(|| {
-        let car = CarDesign::load(&source_resources())?;
-        let settings = FlowSettings::in_air(
-            car.geometry(car.design_cg),
-            DEFAULT_RESOLUTION,
-            car.effective_width,
-            SPEED,
-        );
+        let settings = car_settings(DEFAULT_RESOLUTION)?;
         let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, STEP), 0.0)?;
         flow.advance(&prescribed_stop(0.0, STEP), 0.0, STEP)?;
         let began = Instant::now();

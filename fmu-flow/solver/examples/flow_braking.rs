@@ -13,11 +13,9 @@
 use std::io::Write;
 use std::time::Instant;
 
-use flow_solver::geometry::car::{
-    CarDesign, DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION, source_resources,
-};
+use flow_solver::geometry::car::{DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION};
 use flow_solver::kinematics::Kinematics;
-use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::prescribed_stop::{SPEED, car_settings, prescribed_stop};
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 const STEP: f64 = 0.005;
@@ -39,15 +37,9 @@ fn main() -> anyhow::Result<()> {
     let levels = args
         .get(2)
         .map_or(DEFAULT_REFINEMENT_LEVELS, |&levels| levels as u32);
-    let car = CarDesign::load(&source_resources())?;
     let settings = FlowSettings {
         refinement_levels: levels,
-        ..FlowSettings::in_air(
-            car.geometry(car.design_cg),
-            resolution,
-            car.effective_width,
-            SPEED,
-        )
+        ..car_settings(resolution)?
     };
     let began = Instant::now();
     let mut flow = FlowSimulation::new(settings, kinematics(0.0), 0.0)?;

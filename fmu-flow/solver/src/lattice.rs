@@ -696,21 +696,13 @@ impl Lattice {
             }
             context.general_cells(&mut out, y, x..nx);
         };
-        if parallel {
-            self.scratch
-                .par_chunks_mut(9 * nx)
-                .zip(self.rho.par_chunks_mut(nx))
-                .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
-                .enumerate()
-                .for_each(update_row);
-        } else {
-            self.scratch
-                .chunks_mut(9 * nx)
-                .zip(self.rho.chunks_mut(nx))
-                .zip(self.ux.chunks_mut(nx).zip(self.uy.chunks_mut(nx)))
-                .enumerate()
-                .for_each(update_row);
-        }
+        let rows = (
+            &mut self.scratch[..],
+            &mut self.rho[..],
+            &mut self.ux[..],
+            &mut self.uy[..],
+        );
+        for_each_row(parallel, nx, rows, update_row);
         let mut loads = std::mem::take(&mut self.body_loads);
         context.momentum_exchange(&self.bodies, &mut loads);
         self.body_loads = loads;
@@ -863,21 +855,13 @@ impl Lattice {
                 }
             }
         };
-        if self.cells.len() >= PARALLEL_CELLS {
-            self.populations
-                .par_chunks_mut(9 * nx)
-                .zip(self.rho.par_chunks_mut(nx))
-                .zip(self.ux.par_chunks_mut(nx).zip(self.uy.par_chunks_mut(nx)))
-                .enumerate()
-                .for_each(absorb_row);
-        } else {
-            self.populations
-                .chunks_mut(9 * nx)
-                .zip(self.rho.chunks_mut(nx))
-                .zip(self.ux.chunks_mut(nx).zip(self.uy.chunks_mut(nx)))
-                .enumerate()
-                .for_each(absorb_row);
-        }
+        let rows = (
+            &mut self.populations[..],
+            &mut self.rho[..],
+            &mut self.ux[..],
+            &mut self.uy[..],
+        );
+        for_each_row(cells.len() >= PARALLEL_CELLS, nx, rows, absorb_row);
     }
 
     /// The non-equilibrium stress `sum_i c_i c_i (f_i - f_i^eq)` (xx, yy, xy) of cell `(x, y)`
@@ -1111,6 +1095,31 @@ impl StepContext<'_> {
                 }
             }
         })
+    }
+}
+
+/// Calls `update` with each row's number and its slices of the population (`9 nx` per row),
+/// density and velocity buffers `rows`, on rayon's threads when `parallel`.
+fn for_each_row(
+    parallel: bool,
+    nx: usize,
+    (populations, rho, ux, uy): (&mut [f32], &mut [f32], &mut [f32], &mut [f32]),
+    update: impl Fn(RowSlices) + Sync + Send,
+) {
+    if parallel {
+        populations
+            .par_chunks_mut(9 * nx)
+            .zip(rho.par_chunks_mut(nx))
+            .zip(ux.par_chunks_mut(nx).zip(uy.par_chunks_mut(nx)))
+            .enumerate()
+            .for_each(update);
+    } else {
+        populations
+            .chunks_mut(9 * nx)
+            .zip(rho.chunks_mut(nx))
+            .zip(ux.chunks_mut(nx).zip(uy.chunks_mut(nx)))
+            .enumerate()
+            .for_each(update);
     }
 }
 

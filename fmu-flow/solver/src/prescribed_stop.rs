@@ -5,7 +5,9 @@
 //! swings 50 degrees into the air-brake position at 5.82 rad/s from the start, as in the
 //! study's scenario B.
 
+use crate::geometry::car::{CarDesign, GeometryError, source_resources};
 use crate::kinematics::Kinematics;
+use crate::simulation::FlowSettings;
 
 /// The study's initial speed (m/s).
 pub const SPEED: f64 = 40.31;
@@ -23,6 +25,20 @@ pub const DIVE_HEAVE: f64 = -0.03;
 pub const DIVE_PITCH: f64 = 0.025;
 /// The dive's time constant (s).
 pub const DIVE_LAG: f64 = 0.2;
+
+/// The Flow FMU's car as the braking study flies it, for runs of the stop without the
+/// Vehicle FMU: the shipped design at its design ride height, on a grid of spacing
+/// `resolution` (m) with the car's default refinement, with the body's drag-area-matched
+/// span and the time step for the stop's initial speed [`SPEED`].
+pub fn car_settings(resolution: f64) -> Result<FlowSettings, GeometryError> {
+    let car = CarDesign::load(&source_resources())?;
+    Ok(FlowSettings::in_air(
+        car.geometry(car.design_cg),
+        resolution,
+        car.effective_width,
+        SPEED,
+    ))
+}
 
 /// The inputs `t` s into the stop, for a communication step of `step` s: the last step
 /// brakes only as much speed as is left, so the flow never runs backward, and the car then
