@@ -45,6 +45,16 @@ pub struct ExecuteOptions {
     pub progress: bool,
 }
 
+/// Gives `command`'s thread pools (rayon's and OpenMP's) `threads` threads, unless the
+/// environment already sets them: for runs side by side that share the cores.
+pub fn limit_threads(command: &mut Command, threads: usize) {
+    for variable in THREAD_VARIABLES {
+        if std::env::var_os(variable).is_none() {
+            command.env(variable, threads.to_string());
+        }
+    }
+}
+
 /// The default of `--jobs`: the cores divided by the threads one case uses, at least one.
 pub fn default_jobs(threads_per_case: usize) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -239,11 +249,7 @@ fn run_case(
     for set in &sets {
         command.arg("--set").arg(set);
     }
-    for variable in THREAD_VARIABLES {
-        if std::env::var_os(variable).is_none() {
-            command.env(variable, sweep.threads_per_case.to_string());
-        }
-    }
+    limit_threads(&mut command, sweep.threads_per_case);
     let status = match wait(command, stop) {
         Ok(Some(status)) => status,
         Ok(None) => return Ending::Interrupted,

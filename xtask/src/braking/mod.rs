@@ -206,7 +206,8 @@ pub fn braking(root: &Path, args: &[String]) -> Result<()> {
 const LOG: &str = "cosim.log";
 
 /// Starts `cosim run` of one system file into `dir` (with the CFD flow's snapshots in
-/// `dir/flow`) on `threads` threads, its output going to `dir/`[`LOG`].
+/// `dir/flow`) on `threads` threads (unless the environment sets the thread count), its
+/// output going to `dir/`[`LOG`].
 ///
 /// The two scenarios run side by side because one run of the car's refined grid gains next
 /// to nothing from a second thread (its lattices are small and their steps short), while two
@@ -244,24 +245,24 @@ fn start_scenario(
     for set in &sets {
         command.args(["--set", set]);
     }
-    let child = command
-        .env("RAYON_NUM_THREADS", threads.to_string())
-        .stdout(log.try_clone()?)
-        .stderr(log)
-        .spawn()?;
+    master::sweep::execute::limit_threads(&mut command, threads);
+    let child = command.stdout(log.try_clone()?).stderr(log).spawn()?;
     Ok((child, Instant::now()))
 }
 
 /// Waits for every child; returns each one's exit status and wall time (s), in order.
 fn wait_all(mut children: Vec<(Child, Instant)>) -> Result<Vec<(ExitStatus, f64)>> {
     let mut finished: Vec<Option<(ExitStatus, f64)>> = vec![None; children.len()];
-    while finished.iter().any(Option::is_none) {
+    loop {
         for ((child, started), done) in children.iter_mut().zip(&mut finished) {
             if done.is_none()
                 && let Some(status) = child.try_wait()?
             {
                 *done = Some((status, started.elapsed().as_secs_f64()));
             }
+        }
+        if finished.iter().all(Option::is_some) {
+            break;
         }
         std::thread::sleep(Duration::from_millis(100));
     }
