@@ -30,8 +30,8 @@
 //! best.
 //!
 //! Usage: throughput [--steps N] [--side N] (default 100 steps per thread count, a lattice of
-//! 1000 x 1000; a side of 200 to 300 fits the caches and shows what the kernel does when
-//! memory does not bound it).
+//! 1000 x 1000; at a side of about 100 the lattice fits a 1 MB L2 cache, though the body and
+//! the edge columns then take a larger share of the updates).
 
 use std::time::Instant;
 
@@ -39,7 +39,7 @@ use flow_solver::body::{Body, Shape};
 use flow_solver::collision::Relaxation;
 use flow_solver::geometry::car::DEFAULT_RESOLUTION;
 use flow_solver::lattice::Lattice;
-use flow_solver::prescribed_stop::{car_settings, prescribed_stop};
+use flow_solver::prescribed_stop::{STEP, car_settings, prescribed_stop};
 use flow_solver::refinement::{Grid, Region};
 use flow_solver::simulation::FlowSimulation;
 use flow_solver::validation::square::square_cylinder;
@@ -275,9 +275,6 @@ fn refined_mlups(side: usize, steps: usize) -> (f64, f64) {
     best_and_median(rates)
 }
 
-/// The car's communication step in the braking study (s).
-const CAR_STEP: f64 = 0.005;
-
 /// The best and the median MLUPS (updates of all levels) over communication steps of the
 /// Flow FMU's car on its default grid and refinement through the start of the prescribed
 /// stop (wing swinging out, body diving), `steps` lattice steps of the base level in all
@@ -286,14 +283,14 @@ const CAR_STEP: f64 = 0.005;
 /// on the state of the flow.
 fn car_mlups(steps: usize) -> anyhow::Result<(f64, f64)> {
     let settings = car_settings(DEFAULT_RESOLUTION)?;
-    let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, CAR_STEP), 0.0)?;
+    let mut flow = FlowSimulation::new(settings, prescribed_stop(0.0, STEP), 0.0)?;
     let per_base_step = flow.grid().updates_per_step() as f64;
-    let base_steps = (CAR_STEP / flow.scaling().dt).round();
+    let base_steps = (STEP / flow.scaling().dt).round();
     let mut rates = Vec::new();
     for n in 0..(steps as f64 / base_steps).ceil().max(2.0) as usize {
-        let t = n as f64 * CAR_STEP;
+        let t = n as f64 * STEP;
         let began = Instant::now();
-        flow.advance(&prescribed_stop(t, CAR_STEP), t, CAR_STEP)?;
+        flow.advance(&prescribed_stop(t, STEP), t, STEP)?;
         let seconds = began.elapsed().as_secs_f64();
         // The first step pays for first touches of the buffers.
         if n > 0 {

@@ -13,11 +13,8 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use flow_solver::geometry::car::DEFAULT_RESOLUTION;
-use flow_solver::prescribed_stop::{car_settings, prescribed_stop};
+use flow_solver::prescribed_stop::{STEP, car_settings, prescribed_stop};
 use flow_solver::simulation::FlowSimulation;
-
-/// The braking study's communication step (s).
-const STEP: f64 = 0.005;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -15,10 +15,9 @@ use std::time::Instant;
 
 use flow_solver::geometry::car::{DEFAULT_REFINEMENT_LEVELS, DEFAULT_RESOLUTION};
 use flow_solver::kinematics::Kinematics;
-use flow_solver::prescribed_stop::{SPEED, car_settings, prescribed_stop};
+use flow_solver::prescribed_stop::{SPEED, STEP, car_settings, prescribed_stop};
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
-const STEP: f64 = 0.005;
 /// Flow developed at the initial speed before the stop, as the Flow FMU's warm-up (s).
 const WARM_UP: f64 = 1.0;
 

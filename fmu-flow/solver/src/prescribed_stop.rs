@@ -11,6 +11,9 @@ use crate::simulation::FlowSettings;
 
 /// The study's initial speed (m/s).
 pub const SPEED: f64 = 40.31;
+/// The communication step of the braking scenarios (`scenarios/braking-*.toml`), which the
+/// runs of the stop without the Vehicle FMU take too (s).
+pub const STEP: f64 = 0.005;
 /// The deceleration the brakes reach (m/s^2).
 pub const PEAK_DECELERATION: f64 = 0.95 * 9.81;
 /// How long the deceleration takes to build up (s).

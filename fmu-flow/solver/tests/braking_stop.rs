@@ -8,11 +8,9 @@
 
 use flow_solver::geometry::car::{CarDesign, DEFAULT_RESOLUTION, source_resources};
 use flow_solver::kinematics::Kinematics;
-use flow_solver::prescribed_stop::{SPEED, prescribed_stop};
+use flow_solver::prescribed_stop::{SPEED, STEP, prescribed_stop};
 use flow_solver::simulation::{FlowSettings, FlowSimulation, PartLoads};
 
-/// The master's communication step in the braking scenarios (s).
-const STEP: f64 = 0.005;
 /// How much larger a jump in the stop may be than the largest of the held flows.
 const ALLOWANCE: f64 = 1.5;
 /// The 2D drag area D'/q (m) of the developed flow on this grid at the study's speed with the
