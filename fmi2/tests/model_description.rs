@@ -274,3 +274,140 @@ fn text_that_is_not_a_model_description_is_a_clear_error() {
         );
     }
 }
+
+/// Shaped like the Modelica Reference-FMUs' BouncingBall for FMI 2.0: two continuous states
+/// (outputs `h` and `v`, initial exact) whose derivatives `der(h)` and `der(v)` are locals
+/// with initial calculated, listed under `Derivatives` and hence under `InitialUnknowns`.
+const BOUNCING_BALL: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="BouncingBall" guid="{bb}" numberOfEventIndicators="1">
+  <ModelExchange modelIdentifier="BouncingBall"/>
+  <CoSimulation modelIdentifier="BouncingBall" canHandleVariableCommunicationStepSize="true"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Position"><Real quantity="Position" unit="m"/></SimpleType>
+    <SimpleType name="Velocity"><Real quantity="Velocity" unit="m/s"/></SimpleType>
+    <SimpleType name="Acceleration"><Real quantity="Acceleration" unit="m/s2"/></SimpleType>
+  </TypeDefinitions>
+  <DefaultExperiment startTime="0" stopTime="3" stepSize="1e-2"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" causality="independent" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="h" valueReference="1" causality="output" variability="continuous" initial="exact"><Real declaredType="Position" start="1" reinit="true"/></ScalarVariable>
+    <ScalarVariable name="der(h)" valueReference="2" causality="local" variability="continuous" initial="calculated"><Real declaredType="Velocity" derivative="2"/></ScalarVariable>
+    <ScalarVariable name="v" valueReference="3" causality="output" variability="continuous" initial="exact"><Real declaredType="Velocity" start="0" reinit="true"/></ScalarVariable>
+    <ScalarVariable name="der(v)" valueReference="4" causality="local" variability="continuous" initial="calculated"><Real declaredType="Acceleration" derivative="4"/></ScalarVariable>
+    <ScalarVariable name="g" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Real declaredType="Acceleration" start="-9.81"/></ScalarVariable>
+    <ScalarVariable name="e" valueReference="6" causality="parameter" variability="tunable" initial="exact"><Real start="0.7" min="0.5" max="1"/></ScalarVariable>
+    <ScalarVariable name="v_min" valueReference="7" variability="constant"><Real declaredType="Velocity" start="0.1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="2"/><Unknown index="4"/></Outputs>
+    <Derivatives><Unknown index="3"/><Unknown index="5"/></Derivatives>
+    <InitialUnknowns><Unknown index="3"/><Unknown index="5"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+fn bouncing_ball_problems_after(
+    edit: impl FnOnce(&mut fmi2::model_description::ModelDescription),
+) -> Vec<String> {
+    let mut d = from_str(BOUNCING_BALL).expect("parses");
+    edit(&mut d);
+    check(&d).iter().map(|p| p.to_string()).collect()
+}
+
+fn unknowns(indices: &[u32]) -> fmi2::model_description::UnknownList {
+    fmi2::model_description::UnknownList {
+        unknowns: indices
+            .iter()
+            .map(|&index| fmi2::model_description::Unknown {
+                index,
+                dependencies: None,
+                dependencies_kind: None,
+            })
+            .collect(),
+    }
+}
+
+#[test]
+fn state_derivatives_with_initial_calculated_belong_in_initial_unknowns() {
+    let problems = bouncing_ball_problems_after(|_| {});
+    assert!(problems.is_empty(), "{problems:#?}");
+}
+
+#[test]
+fn a_state_with_initial_approx_belongs_in_initial_unknowns_too() {
+    let make_h_approx = |d: &mut fmi2::model_description::ModelDescription| {
+        d.model_variables.variables[1].initial = Some(Initial::Approx);
+    };
+    assert_one_problem(
+        bouncing_ball_problems_after(make_h_approx),
+        "InitialUnknowns must list exactly the indices [2, 3, 5], found [3, 5]",
+    );
+    let problems = bouncing_ball_problems_after(|d| {
+        make_h_approx(d);
+        d.model_structure.initial_unknowns = Some(unknowns(&[2, 3, 5]));
+    });
+    assert!(problems.is_empty(), "{problems:#?}");
+}
+
+#[test]
+fn initial_unknowns_that_miss_or_add_a_state_derivative_are_reported() {
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| {
+            d.model_structure.initial_unknowns = Some(unknowns(&[3]));
+        }),
+        "InitialUnknowns must list exactly the indices [3, 5], found [3]",
+    );
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| {
+            d.model_structure.initial_unknowns = Some(unknowns(&[3, 4, 5]));
+        }),
+        "InitialUnknowns must list exactly the indices [3, 5], found [3, 4, 5]",
+    );
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| d.model_structure.initial_unknowns = None),
+        "InitialUnknowns must list exactly the indices [3, 5], found []",
+    );
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| {
+            d.model_structure.initial_unknowns = Some(unknowns(&[5, 3]));
+        }),
+        "InitialUnknowns must list indices in ascending order [3, 5], found [5, 3]",
+    );
+}
+
+#[test]
+fn without_derivatives_no_state_is_an_initial_unknown() {
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| d.model_structure.derivatives = None),
+        "InitialUnknowns must list exactly the indices [], found [3, 5]",
+    );
+}
+
+#[test]
+fn a_derivative_that_names_no_state_is_reported() {
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| {
+            d.model_variables.variables[2]
+                .real
+                .as_mut()
+                .expect("Real")
+                .derivative = None;
+        }),
+        "variable \"der(h)\": listed under ModelStructure/Derivatives but has no derivative attribute",
+    );
+    assert_one_problem(
+        bouncing_ball_problems_after(|d| {
+            d.model_variables.variables[4]
+                .real
+                .as_mut()
+                .expect("Real")
+                .derivative = Some(99);
+        }),
+        "variable \"der(v)\": derivative 99 is not a variable index",
+    );
+}

@@ -261,17 +261,52 @@ pub fn required_outputs(description: &ModelDescription) -> Vec<u32> {
     indices_where(description, |v| v.causality() == Causality::Output)
 }
 
-/// The 1-based indices `ModelStructure/InitialUnknowns` must list for Co-Simulation:
-/// outputs with initial approx or calculated, and calculated parameters (section 2.2.8).
+/// The 1-based indices `ModelStructure/InitialUnknowns` must list (section 2.2.8), in
+/// ascending order: outputs with initial approx or calculated, calculated parameters, and
+/// the continuous-time states and state derivatives with initial approx or calculated. The
+/// states and derivatives are those of `ModelStructure/Derivatives` (each derivative names
+/// its state with the `derivative` attribute), so a description without `Derivatives`
+/// contributes none.
 pub fn required_initial_unknowns(description: &ModelDescription) -> Vec<u32> {
-    indices_where(description, |v| match v.causality() {
-        Causality::Output => matches!(
+    let variables = &description.model_variables.variables;
+    let approx_or_calculated = |v: &ScalarVariable| {
+        matches!(
             effective_initial(v),
             Some(Initial::Approx | Initial::Calculated)
-        ),
+        )
+    };
+    let mut required: BTreeSet<u32> = indices_where(description, |v| match v.causality() {
+        Causality::Output => approx_or_calculated(v),
         Causality::CalculatedParameter => true,
         _ => false,
     })
+    .into_iter()
+    .collect();
+    for derivative in listed(&description.model_structure.derivatives) {
+        let state = variable_at(variables, derivative)
+            .and_then(|v| v.real.as_ref())
+            .and_then(|r| r.derivative);
+        for index in std::iter::once(derivative).chain(state) {
+            if variable_at(variables, index).is_some_and(approx_or_calculated) {
+                required.insert(index);
+            }
+        }
+    }
+    required.into_iter().collect()
+}
+
+/// The variable at a 1-based `ModelStructure` index, if there is one.
+fn variable_at(variables: &[ScalarVariable], index: u32) -> Option<&ScalarVariable> {
+    (index as usize)
+        .checked_sub(1)
+        .and_then(|i| variables.get(i))
+}
+
+/// The indices an optional `ModelStructure` list holds, in the order given.
+fn listed(list: &Option<super::UnknownList>) -> Vec<u32> {
+    list.iter()
+        .flat_map(|l| l.unknowns.iter().map(|u| u.index))
+        .collect()
 }
 
 fn indices_where(
@@ -290,11 +325,6 @@ fn indices_where(
 
 fn check_model_structure(description: &ModelDescription, problems: &mut Vec<Problem>) {
     let structure = &description.model_structure;
-    let listed = |list: &Option<super::UnknownList>| -> Vec<u32> {
-        list.iter()
-            .flat_map(|l| l.unknowns.iter().map(|u| u.index))
-            .collect()
-    };
     let count = description.model_variables.variables.len() as u32;
     let lists = [
         ("Outputs", &structure.outputs),
@@ -324,6 +354,7 @@ fn check_model_structure(description: &ModelDescription, problems: &mut Vec<Prob
             }
         }
     }
+    check_derivatives(description, problems);
     let expect = [
         (
             "Outputs",
@@ -350,6 +381,28 @@ fn check_model_structure(description: &ModelDescription, problems: &mut Vec<Prob
                 )
             };
             problems.push(problem(None, message));
+        }
+    }
+}
+
+/// Each variable under `ModelStructure/Derivatives` must name its state with a `derivative`
+/// attribute that is a variable index (section 2.2.8).
+fn check_derivatives(description: &ModelDescription, problems: &mut Vec<Problem>) {
+    let variables = &description.model_variables.variables;
+    for index in listed(&description.model_structure.derivatives) {
+        let Some(variable) = variable_at(variables, index) else {
+            continue; // reported as out of range
+        };
+        match variable.real.as_ref().and_then(|r| r.derivative) {
+            None => problems.push(problem(
+                Some(variable),
+                "listed under ModelStructure/Derivatives but has no derivative attribute",
+            )),
+            Some(state) if variable_at(variables, state).is_none() => problems.push(problem(
+                Some(variable),
+                format!("derivative {state} is not a variable index"),
+            )),
+            Some(_) => {}
         }
     }
 }
