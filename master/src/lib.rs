@@ -3,7 +3,8 @@
 //! execute it at fixed communication points ([`communication`], [`execution`]) with Jacobi
 //! or Gauss-Seidel ([`algorithm`]), and record the results through observers
 //! ([`observer`], [`results`]); [`run`] puts these together for `cosim run`, [`ssp`]
-//! exports a system as an SSP package, [`info`] describes FMUs and systems; [`sweep`]
+//! exports a system as an SSP package, [`info`] describes FMUs and systems, [`interrupt`]
+//! stops a run cleanly on a signal; [`sweep`]
 //! runs parameter studies and ensembles of runs, and [`chart`] draws their plots.
 
 pub mod algorithm;
@@ -12,6 +13,7 @@ pub mod communication;
 pub mod execution;
 pub mod import;
 pub mod info;
+pub mod interrupt;
 pub mod load;
 pub mod observer;
 pub mod results;

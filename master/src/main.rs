@@ -3,11 +3,12 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use master::import::Fmu;
+use master::import::archive::{FMU_ENTRIES_ENV, UNPACKED_BYTES_ENV, UnpackLimits};
+use master::interrupt::Interrupt;
 use master::load::{Overrides, ParameterOverride};
 use master::run::{Outcome, RunOptions, default_out_dir, run};
 use master::sweep::Sweep;
@@ -15,11 +16,30 @@ use master::sweep::execute::{ExecuteOptions, default_jobs, execute};
 use master::sweep::layout::Layout;
 use master::system::{AlgorithmKind, System};
 
-/// Set by the first Ctrl-C (SIGINT), SIGTERM or SIGHUP during `cosim sweep run`.
-static STOP: AtomicBool = AtomicBool::new(false);
+/// `println!` that stops quietly when stdout is closed (`cosim run ... | head`), so a run
+/// still finishes and writes its files.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
 
-/// Exit code of a run a signal stopped (128 + SIGINT).
-const INTERRUPTED: u8 = 130;
+/// `print!` that stops quietly when stdout is closed, as [`say!`].
+macro_rules! say_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
+/// `eprintln!` that stops quietly when stderr is closed, as [`say!`].
+macro_rules! tell {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
 
 /// A headless FMI 2.0 Co-Simulation master.
 #[derive(Parser)]
@@ -28,6 +48,15 @@ struct Cli {
     /// Show the FMUs' debug messages (repeat for more).
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
+    /// Refuse an FMU that unpacks to more than this many bytes (a guard against archive
+    /// bombs; also read from COSIM_MAX_UNPACKED_BYTES, which sweeps pass to their runs).
+    #[arg(long, global = true, value_name = "BYTES", env = UNPACKED_BYTES_ENV,
+          default_value_t = UnpackLimits::DEFAULT.max_bytes)]
+    max_unpacked_bytes: u64,
+    /// Refuse an FMU with more entries than this (also read from COSIM_MAX_FMU_ENTRIES).
+    #[arg(long, global = true, value_name = "N", env = FMU_ENTRIES_ENV,
+          default_value_t = UnpackLimits::DEFAULT.max_entries)]
+    max_fmu_entries: usize,
     #[command(subcommand)]
     command: Command,
 }
@@ -150,7 +179,7 @@ impl log::Log for StderrLogger {
                 log::Level::Info => "info",
                 log::Level::Debug | log::Level::Trace => "debug",
             };
-            eprintln!("{level}: {}", record.args());
+            tell!("{level}: {}", record.args());
         }
     }
     fn flush(&self) {}
@@ -167,10 +196,14 @@ fn main() -> ExitCode {
     if log::set_logger(logger).is_ok() {
         log::set_max_level(level);
     }
+    master::import::archive::set_limits(UnpackLimits {
+        max_bytes: cli.max_unpacked_bytes,
+        max_entries: cli.max_fmu_entries,
+    });
     match run_command(cli) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            tell!("error: {error:#}");
             ExitCode::FAILURE
         }
     }
@@ -180,17 +213,17 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Info { fmu } => {
             let fmu = Fmu::load(&fmu)?;
-            print!("{}", master::info::describe_fmu(&fmu));
+            say_raw!("{}", master::info::describe_fmu(&fmu));
         }
         Command::ExportSsp { system, out } => {
             let resolved = System::load(&system, &Overrides::default())?;
             master::ssp::export(&resolved, &out)?;
-            println!("wrote {}", out.display());
+            say!("wrote {}", out.display());
         }
         Command::Check { system } => {
             let system = System::load(&system, &Overrides::default())?;
-            print!("{}", master::info::describe_system(&system));
-            println!("\nok: the system resolves");
+            say_raw!("{}", master::info::describe_system(&system));
+            say!("\nok: the system resolves");
         }
         Command::Run {
             system,
@@ -204,6 +237,7 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
             quiet,
             preload,
         } => {
+            let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
             for library in &preload {
                 master::import::preload::load_global(library)?;
             }
@@ -226,6 +260,7 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
                 out_dir: out.unwrap_or_else(|| default_out_dir(&system)),
                 progress: !quiet && std::io::stderr().is_terminal(),
                 fmu_logging: cli.verbose > 1,
+                interrupt: interrupt.clone(),
             };
             let summary = run(&resolved, &options)
                 .with_context(|| format!("running {}", system.display()))?;
@@ -234,8 +269,9 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
                 Outcome::Terminated { instance, at } => {
                     format!("ended by \"{instance}\" at t = {at} s")
                 }
+                Outcome::Interrupted { at } => format!("interrupted at t = {at} s"),
             };
-            println!(
+            say!(
                 "{}: {} steps of {} s with {:?}, {ending}, wall time {:.3} s",
                 system.display(),
                 summary.steps,
@@ -244,18 +280,21 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
                 summary.wall_time.as_secs_f64()
             );
             for timing in &summary.timings {
-                println!(
+                say!(
                     "  {:<16} {:>9} doStep calls, {:.3} s inside doStep",
                     timing.instance,
                     timing.calls,
                     timing.do_step.as_secs_f64()
                 );
             }
-            println!(
+            say!(
                 "  results: {}\n  record:  {}",
                 summary.csv.display(),
                 summary.json.display()
             );
+            if let Outcome::Interrupted { .. } = summary.outcome {
+                return Ok(ExitCode::from(interrupt.exit_code()));
+            }
         }
         Command::Sweep { action } => return sweep(action),
     }
@@ -273,7 +312,7 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
             let layout = layout(&sweep, out);
             let cases = sweep.cases();
             let path = layout.write_plan(&file, &cases)?;
-            println!(
+            say!(
                 "{}: {} cases ({} axis points x {} replications each), plan in {}",
                 file.display(),
                 cases.len(),
@@ -291,21 +330,15 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
         } => {
             let sweep = Sweep::load(&file)?;
             let layout = layout(&sweep, out);
-            ctrlc::set_handler(|| {
-                if STOP.swap(true, Ordering::SeqCst) {
-                    std::process::exit(INTERRUPTED.into());
-                }
-                eprintln!("stopping: the running cases are ended, finished ones are kept (again to quit at once)");
-            })
-            .context("cannot install the Ctrl-C handler")?;
+            let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
             let options = ExecuteOptions {
                 cosim: std::env::current_exe().context("cannot find the cosim binary")?,
                 jobs: jobs.unwrap_or_else(|| default_jobs(sweep.threads_per_case)),
                 only: cases,
                 progress: !quiet,
             };
-            let summary = execute(&sweep, &layout, &options, &STOP)?;
-            println!(
+            let summary = execute(&sweep, &layout, &options, interrupt.flag())?;
+            say!(
                 "{}: {} cases, {} already finished, {} run and finished, {} failed, {:.1} s with --jobs {}; in {}",
                 file.display(),
                 summary.selected,
@@ -317,11 +350,11 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
                 layout.root.display()
             );
             for (id, message) in &summary.failed {
-                println!("  case {id} failed: {message}");
+                say!("  case {id} failed: {message}");
             }
             if summary.interrupted {
-                eprintln!("interrupted: run the same command again to go on");
-                return Ok(ExitCode::from(INTERRUPTED));
+                tell!("interrupted: run the same command again to go on");
+                return Ok(ExitCode::from(interrupt.exit_code()));
             }
             if !summary.failed.is_empty() {
                 return Ok(ExitCode::FAILURE);
@@ -331,7 +364,7 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
             let sweep = Sweep::load(&file)?;
             let layout = layout(&sweep, out);
             let collection = master::sweep::collect::collect(&sweep, &layout)?;
-            println!(
+            say!(
                 "{}: {} cases, {} failed, {} not run\n  table:   {}\n  summary: {}",
                 file.display(),
                 sweep.cases().len(),
@@ -341,13 +374,13 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
                 collection.summary.display()
             );
             for plot in &collection.plots {
-                println!("  plot:    {}", plot.display());
+                say!("  plot:    {}", plot.display());
             }
             for (id, message) in &collection.failed {
-                println!("  case {id} failed: {message}");
+                say!("  case {id} failed: {message}");
             }
             if !collection.missing.is_empty() {
-                println!("  not run: {}", collection.missing.join(", "));
+                say!("  not run: {}", collection.missing.join(", "));
             }
             if !(collection.failed.is_empty() && collection.missing.is_empty()) {
                 return Ok(ExitCode::FAILURE);

@@ -6,11 +6,13 @@ use std::time::{Duration, Instant};
 
 use crate::execution::Execution;
 use crate::import::FmuError;
+use crate::interrupt::Interrupt;
 use crate::observer::csv::Recorder;
 use crate::observer::progress::Progress;
 use crate::observer::record::RunRecord;
 pub use crate::observer::{FmuTiming, Outcome};
 use crate::observer::{Observer, Observers, StopError};
+use crate::results::lock::{LockError, OutputLock};
 use crate::results::{WriteError, write_error};
 use crate::system::System;
 
@@ -23,6 +25,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Pass `loggingOn = true` to every FMU.
     pub fmu_logging: bool,
+    /// Stops the run at the next communication point when requested.
+    pub interrupt: Interrupt,
 }
 
 /// What a finished run did.
@@ -63,12 +67,16 @@ pub enum RunError {
     /// A results file could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// The output directory is in use by another run, or cannot be locked.
+    #[error(transparent)]
+    Lock(#[from] LockError),
 }
 
 /// Runs `system` and writes its results into `options.out_dir`.
 pub fn run(system: &System, options: &RunOptions) -> Result<RunSummary, RunError> {
     let began = Instant::now();
     std::fs::create_dir_all(&options.out_dir).map_err(write_error(&options.out_dir))?;
+    let _lock = OutputLock::take(&options.out_dir)?;
     let table = Recorder::create(&options.out_dir, system)?;
     let record = RunRecord::new(&options.out_dir, system, began);
     let (csv, json) = (table.path().to_path_buf(), record.path().to_path_buf());
@@ -83,6 +91,7 @@ pub fn run(system: &System, options: &RunOptions) -> Result<RunSummary, RunError
             return Err(RunError::Setup(error));
         }
     };
+    execution.stop_on(&options.interrupt);
     let result = execution.run(&mut observers);
     let timings = execution.finish(&result, &mut observers)?;
     match result {

@@ -87,6 +87,7 @@ fn simulate(
         out_dir: out.clone(),
         progress: false,
         fmu_logging: false,
+        interrupt: master::interrupt::Interrupt::never(),
     };
     let summary = run(&system, &options).expect("the run succeeds");
     assert_eq!(summary.end_time, T_END);

@@ -19,6 +19,7 @@ pub use setup::initialize;
 use crate::algorithm::{CouplingAlgorithm, Exchange, StepOutcome, lock};
 use crate::communication::{CommunicationPoints, communication_points};
 use crate::import::{FmuError, Instance};
+use crate::interrupt::Interrupt;
 use crate::observer::{FmuTiming, Observer, Outcome, Point, Report, StopError};
 use crate::results::WriteError;
 use crate::system::System;
@@ -46,6 +47,8 @@ struct Stepper<'s> {
     time: f64,
     /// Whether Jacobi steps on one thread per FMU.
     threads: bool,
+    /// A stop request, checked before every step.
+    interrupt: Interrupt,
 }
 
 impl<'s> Execution<'s> {
@@ -63,8 +66,15 @@ impl<'s> Execution<'s> {
                 steps: 0,
                 time: system.start_time,
                 threads: false,
+                interrupt: Interrupt::never(),
             },
         })
+    }
+
+    /// Stops the run at the next communication point once `interrupt` is requested, with
+    /// [`Outcome::Interrupted`].
+    pub fn stop_on(&mut self, interrupt: &Interrupt) {
+        self.stepper.interrupt = interrupt.clone();
     }
 
     /// Runs to the stop time, or until an FMU ends the run, with the system's algorithm,
@@ -157,6 +167,9 @@ impl Stepper<'_> {
         limit: u64,
     ) -> Result<Option<Outcome>, StopError> {
         for _ in 0..limit {
+            if self.interrupt.requested() {
+                return Ok(Some(Outcome::Interrupted { at: self.time }));
+            }
             let Some((time, step)) = self.points.next() else {
                 return Ok(Some(Outcome::Completed));
             };

@@ -45,6 +45,7 @@ pub(super) fn find_variable(
         path: format!("{}.{name}", instance.name),
         value_reference: variable.value_reference,
         kind: variable.kind().expect("checked on import"),
+        variability: variable.variability(),
         unit: variable.real.as_ref().and_then(|r| r.unit.clone()),
     })
 }

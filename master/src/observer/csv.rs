@@ -1,6 +1,7 @@
 //! The CSV observer: one row per communication point, `time` (s) first, then one column
 //! per recorded variable, headed `instance.variable`. Rows are whole lines, so the file is
-//! complete up to the last row written when the run stops early.
+//! complete up to the last row written when the run stops early. Reals take their shortest
+//! form that reads back to the same bits ([`push_real`]).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -12,7 +13,7 @@ use fmi2::model_description::BaseType;
 use super::{Observer, Point, Report, StopError};
 use crate::algorithm::lock;
 use crate::import::Instance;
-use crate::results::{CSV_FILE, WriteError, write_error};
+use crate::results::{CSV_FILE, WriteError, push_real, write_error};
 use crate::system::System;
 
 /// The recorded variables of one instance, by type, in the order of their columns.
@@ -30,6 +31,8 @@ pub struct Recorder {
     writer: BufWriter<File>,
     columns: Vec<InstanceColumns>,
     row: Vec<Cell>,
+    /// The row's text, reused.
+    line: String,
 }
 
 #[derive(Clone)]
@@ -91,6 +94,7 @@ impl Recorder {
             writer,
             columns,
             row: vec![Cell::Real(0.0); system.outputs.len()],
+            line: String::new(),
         })
     }
 
@@ -131,18 +135,25 @@ impl Recorder {
                 }
             }
         }
-        let io = write_error(&self.path);
-        write!(self.writer, "{time}").map_err(&io)?;
+        use std::fmt::Write as _;
+        let line = &mut self.line;
+        line.clear();
+        push_real(line, time);
         for cell in &self.row {
+            line.push(',');
             match cell {
-                Cell::Real(v) => write!(self.writer, ",{v}"),
-                Cell::Integer(v) => write!(self.writer, ",{v}"),
-                Cell::Boolean(v) => write!(self.writer, ",{}", *v as u8),
-                Cell::String(v) => write!(self.writer, ",{}", quote(v)),
+                Cell::Real(v) => push_real(line, *v),
+                Cell::Integer(v) => {
+                    let _ = write!(line, "{v}");
+                }
+                Cell::Boolean(v) => line.push(if *v { '1' } else { '0' }),
+                Cell::String(v) => line.push_str(&quote(v)),
             }
-            .map_err(&io)?;
         }
-        writeln!(self.writer).map_err(&io)?;
+        line.push('\n');
+        self.writer
+            .write_all(line.as_bytes())
+            .map_err(write_error(&self.path))?;
         Ok(())
     }
 

@@ -31,6 +31,12 @@ pub enum Outcome {
         /// Its last successful time (s).
         at: f64,
     },
+    /// A signal (or [`crate::interrupt::Interrupt::request`]) stopped the run at the
+    /// communication point `at` (s), the last row recorded.
+    Interrupted {
+        /// The time of that point (s).
+        at: f64,
+    },
 }
 
 /// Why a run stopped with an error: an FMU call failed (stepping, setting an input or

@@ -80,6 +80,7 @@ impl Observer for RunRecord<'_> {
             Ok(Outcome::Terminated { instance, at }) => {
                 OutcomeRecord::Terminated { instance, at: *at }
             }
+            Ok(Outcome::Interrupted { at }) => OutcomeRecord::Interrupted { at: *at },
             Err(error) => OutcomeRecord::error(error),
         };
         self.write(outcome, Some(report))
@@ -123,6 +124,8 @@ enum OutcomeRecord<'a> {
     Completed,
     /// An FMU ended the run at `at` (s).
     Terminated { instance: &'a str, at: f64 },
+    /// A signal stopped the run at the communication point `at` (s).
+    Interrupted { at: f64 },
     /// The run stopped with an error.
     Error { message: String },
 }
@@ -166,6 +169,10 @@ mod tests {
                 at: 5.5
             }),
             json!({ "kind": "terminated", "instance": "car", "at": 5.5 })
+        );
+        assert_eq!(
+            value(OutcomeRecord::Interrupted { at: 0.25 }),
+            json!({ "kind": "interrupted", "at": 0.25 })
         );
         assert_eq!(
             value(OutcomeRecord::error(&"it broke")),

@@ -202,7 +202,7 @@ fn write_table(
                 row.extend(
                     values
                         .iter()
-                        .map(|v| v.map_or(String::new(), |x| x.to_string())),
+                        .map(|v| v.map_or(String::new(), crate::results::real_text)),
                 );
                 row.push(String::new());
             }

@@ -55,6 +55,21 @@ pub fn limit_threads(command: &mut Command, threads: usize) {
     }
 }
 
+/// Gives `command` this process's FMU unpack limits, which a `cosim sweep` command line may
+/// have raised.
+fn pass_unpack_limits(command: &mut Command) {
+    let limits = crate::import::archive::limits();
+    command
+        .env(
+            crate::import::archive::UNPACKED_BYTES_ENV,
+            limits.max_bytes.to_string(),
+        )
+        .env(
+            crate::import::archive::FMU_ENTRIES_ENV,
+            limits.max_entries.to_string(),
+        );
+}
+
 /// The default of `--jobs`: the cores divided by the threads one case uses, at least one.
 pub fn default_jobs(threads_per_case: usize) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -250,6 +265,7 @@ fn run_case(
         command.arg("--set").arg(set);
     }
     limit_threads(&mut command, sweep.threads_per_case);
+    pass_unpack_limits(&mut command);
     let status = match wait(command, stop) {
         Ok(Some(status)) => status,
         Ok(None) => return Ending::Interrupted,

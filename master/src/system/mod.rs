@@ -11,7 +11,7 @@ mod signal;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use fmi2::model_description::BaseType;
+use fmi2::model_description::{BaseType, Variability};
 use serde::{Deserialize, Serialize};
 
 use crate::import::Fmu;
@@ -68,6 +68,9 @@ pub struct VariableRef {
     /// Base type.
     #[serde(skip)]
     pub kind: BaseType,
+    /// Variability: a CSV signal interpolates only a continuous Real.
+    #[serde(skip)]
+    pub variability: Variability,
     /// Unit of a Real variable.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,

@@ -1,13 +1,14 @@
 //! An input driven by a CSV signal: the signal's rows and its value at any time, with
 //! FMPy's `simulate_fmu` input semantics so the two can be compared. Before every
 //! communication step from `t` (and at the start), the input gets the value at `t`: linear
-//! between rows for Reals, the last row at or before `t` for Integers and Booleans; before
+//! between rows for continuous Reals, the last row at or before `t` for discrete Reals,
+//! Integers and Booleans (as FMPy and fmusim hold them); before
 //! the first row the first value, after the last the last; where a time repeats (a step),
 //! the later row (the value after the step).
 
 use std::path::PathBuf;
 
-use fmi2::model_description::BaseType;
+use fmi2::model_description::{BaseType, Variability};
 use serde::Serialize;
 
 use super::VariableRef;
@@ -40,6 +41,11 @@ impl InputSignal {
         }
     }
 
+    /// Whether the value between rows is interpolated: a Real of continuous variability.
+    fn interpolated(&self) -> bool {
+        self.variable.kind == BaseType::Real && self.variable.variability == Variability::Continuous
+    }
+
     /// The signal's value at `time` (s).
     pub fn value_at(&self, time: f64) -> f64 {
         let (times, values) = (&self.times, &self.values);
@@ -49,7 +55,7 @@ impl InputSignal {
         if after == 0 {
             return values[0];
         }
-        if after == times.len() || self.variable.kind != BaseType::Real {
+        if after == times.len() || !self.interpolated() {
             return values[after - 1];
         }
         let (t0, t1, v0, v1) = (
@@ -71,11 +77,21 @@ mod tests {
     use super::*;
 
     fn signal(kind: BaseType, times: &[f64], values: &[f64]) -> InputSignal {
+        signal_of(kind, Variability::Continuous, times, values)
+    }
+
+    fn signal_of(
+        kind: BaseType,
+        variability: Variability,
+        times: &[f64],
+        values: &[f64],
+    ) -> InputSignal {
         let variable = VariableRef {
             instance: 0,
             path: "a.u".into(),
             value_reference: 0,
             kind,
+            variability,
             unit: None,
         };
         InputSignal::new(PathBuf::new(), variable, times.to_vec(), values.to_vec())
@@ -96,5 +112,19 @@ mod tests {
         let s = signal(BaseType::Integer, &[0.0, 1.0], &[1.0, 2.0]);
         assert_eq!(s.value_at(0.99), 1.0);
         assert_eq!(s.value_at(1.0), 2.0);
+    }
+
+    #[test]
+    fn discrete_reals_hold_the_last_row_as_fmpy_does() {
+        let s = signal_of(
+            BaseType::Real,
+            Variability::Discrete,
+            &[0.0, 1.0, 2.0],
+            &[0.0, 2.0, 4.0],
+        );
+        assert_eq!(s.value_at(0.5), 0.0);
+        assert_eq!(s.value_at(1.0), 2.0);
+        assert_eq!(s.value_at(1.99), 2.0);
+        assert_eq!(s.value_at(5.0), 4.0);
     }
 }
