@@ -39,25 +39,32 @@ fn start_text(variable: &ScalarVariable) -> String {
     start.unwrap_or_default()
 }
 
+/// The widest a column of [`table`] is padded to (characters); a longer cell (a name or a
+/// unit thousands of characters long) runs over its column instead of widening every row.
+const COLUMN_CAP: usize = 48;
+
+/// `rows` as aligned columns, two spaces apart, each row indented by two.
 fn table(rows: &[Vec<String>]) -> String {
     let widths: Vec<usize> = (0..rows[0].len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .map(|c| {
+            rows.iter()
+                .map(|r| r[c].chars().count())
+                .max()
+                .unwrap_or(0)
+                .min(COLUMN_CAP)
+        })
         .collect();
     let mut text = String::new();
     for row in rows {
-        let line: Vec<String> = row
-            .iter()
-            .zip(&widths)
-            .enumerate()
-            .map(|(c, (cell, width))| {
-                if c + 1 == row.len() {
-                    cell.clone()
-                } else {
-                    format!("{cell:<width$}")
-                }
-            })
-            .collect();
-        let _ = writeln!(text, "  {}", line.join("  ").trim_end());
+        let mut line = String::new();
+        for (c, (cell, width)) in row.iter().zip(&widths).enumerate() {
+            line.push_str(cell);
+            if c + 1 < row.len() {
+                let pad = width.saturating_sub(cell.chars().count()) + 2;
+                line.extend(std::iter::repeat_n(' ', pad));
+            }
+        }
+        let _ = writeln!(text, "  {}", line.trim_end());
     }
     text
 }
@@ -233,4 +240,26 @@ pub fn describe_system(system: &System) -> String {
     let names: Vec<&str> = system.outputs.iter().map(|o| o.path.as_str()).collect();
     let _ = writeln!(text, "  {}", names.join(", "));
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{COLUMN_CAP, table};
+
+    #[test]
+    fn a_cell_wider_than_any_format_width_runs_over_its_column() {
+        let long = "x".repeat(70_000);
+        let rows = vec![
+            vec!["name".to_owned(), "unit".to_owned()],
+            vec![long.clone(), "N".to_owned()],
+            vec!["force".to_owned(), "m".to_owned()],
+        ];
+        let text = table(&rows);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[1], format!("  {long}  N"));
+        assert_eq!(
+            lines[2],
+            format!("  force{}m", " ".repeat(COLUMN_CAP - 5 + 2))
+        );
+    }
 }

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{stderr, write_system};
+use common::{oscillator_fmu, repack, stderr, stdout, write_system};
 use e2e::artifacts::venv_python;
 
 const COSIM: &str = env!("CARGO_BIN_EXE_cosim");
@@ -341,4 +341,82 @@ print(' '.join(map(str, bits(v for row in traj for v in row))))
         let theirs: Vec<u64> = line.split(' ').map(|b| b.parse().unwrap()).collect();
         assert_eq!(theirs, ours, "{reader} reads other bits");
     }
+}
+
+#[test]
+fn info_lists_a_variable_whose_name_and_unit_are_longer_than_any_format_width() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = dir.path().join("long.fmu");
+    let name = "f".repeat(70_000);
+    let unit = "N".repeat(70_000);
+    repack(
+        &oscillator_fmu(),
+        &fmu,
+        |entry, bytes| {
+            if entry != "modelDescription.xml" {
+                return Some((entry.to_owned(), bytes));
+            }
+            let xml = String::from_utf8(bytes).unwrap();
+            let xml = xml
+                .replacen("name=\"force\"", &format!("name=\"{name}\""), 1)
+                .replace("\"N\"", &format!("\"{unit}\""));
+            Some((entry.to_owned(), xml.into_bytes()))
+        },
+        &[],
+    );
+    let output = Command::new(COSIM)
+        .args(["info", fmu.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let row = text
+        .lines()
+        .find(|l| l.contains(&name))
+        .expect("a row for the long name");
+    assert!(row.contains(&unit), "the unit is listed");
+}
+
+#[test]
+fn an_archive_bomb_is_streamed_to_disk_within_a_memory_limit_and_refused_beyond_the_size_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    // 160 MB of zeros, deflated to about 160 kB, next to the Oscillator's own entries.
+    let bomb = dir.path().join("bomb.fmu");
+    let zeros = vec![0u8; 160 << 20];
+    repack(
+        &oscillator_fmu(),
+        &bomb,
+        |n, b| Some((n.to_owned(), b)),
+        &[("resources/zeros", &zeros)],
+    );
+    drop(zeros);
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    // Under a 100 MB address-space limit (`info` needs less than 50 MB): reading the entry
+    // whole would abort.
+    let info = |extra: &str| {
+        Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 100000 && exec \"$0\" info \"$1\" {extra}"
+            ))
+            .arg(COSIM)
+            .arg(&bomb)
+            .env("TMPDIR", &tmp)
+            .output()
+            .unwrap()
+    };
+    let output = info("");
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stdout(&output).contains("model name        Oscillator"));
+    let output = info("--max-unpacked-bytes 100000000");
+    let message = stderr(&output);
+    assert!(!output.status.success());
+    assert!(message.contains("bomb.fmu"), "{message}");
+    assert!(message.contains("limit of 100000000 bytes"), "{message}");
+    assert_eq!(
+        std::fs::read_dir(&tmp).unwrap().count(),
+        0,
+        "unpack dirs left behind"
+    );
 }
