@@ -374,7 +374,18 @@ fn user_errors_in_system_files_are_one_clear_line() {
             TWO.replace("step = 0.1", "step = -0.1"),
             "step = -0.1 s must be > 0",
         ),
-        (TWO.replace("stop_time = 1.0", ""), "stop_time is missing"),
+        (
+            TWO.replace("step = 0.1", "step = 1e-300"),
+            "makes 1.000e300 communication steps from 0 to 1 s, more than the limit of 1e9",
+        ),
+        (
+            TWO.replace(
+                "stop_time = 1.0",
+                "start_time = 1e9\nstop_time = 1000000001.0",
+            )
+            .replace("step = 0.1", "step = 1e-7"),
+            "step = 0.0000001 s is too small for times up to 1000000001 s",
+        ),
         (
             TWO.replace("step = 0.1", "step = 0.1\nalgorithm = \"magic\""),
             "unknown algorithm \"magic\"",

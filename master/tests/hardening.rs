@@ -420,3 +420,94 @@ fn an_archive_bomb_is_streamed_to_disk_within_a_memory_limit_and_refused_beyond_
         "unpack dirs left behind"
     );
 }
+
+#[test]
+fn stop_time_and_step_come_from_the_fmus_default_experiment_when_the_file_has_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = write_system(
+        dir.path(),
+        "[[instance]]\nname = \"mass\"\nfmu = \"{oscillator}\"\n",
+    );
+    let out = dir.path().join("out");
+    let output = Command::new(COSIM)
+        .args([
+            "run",
+            system.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    // The Oscillator's DefaultExperiment: 10 s in steps of 0.01 s.
+    assert!(
+        stdout(&output).contains("1000 steps of 0.01 s"),
+        "{}",
+        stdout(&output)
+    );
+    let without = dir.path().join("no-experiment.fmu");
+    repack(
+        &oscillator_fmu(),
+        &without,
+        |entry, bytes| {
+            if entry != "modelDescription.xml" {
+                return Some((entry.to_owned(), bytes));
+            }
+            let xml = String::from_utf8(bytes).unwrap();
+            let start = xml.find("<DefaultExperiment").unwrap();
+            let end = start + xml[start..].find("/>").unwrap() + 2;
+            Some((
+                entry.to_owned(),
+                format!("{}{}", &xml[..start], &xml[end..]).into_bytes(),
+            ))
+        },
+        &[],
+    );
+    std::fs::write(
+        &system,
+        format!(
+            "[[instance]]\nname = \"mass\"\nfmu = \"{}\"\n",
+            without.display()
+        ),
+    )
+    .unwrap();
+    let output = Command::new(COSIM)
+        .args(["check", system.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains(
+            "stop_time is missing (give it in the file or with --stop-time; it is not in instance \"mass\"'s DefaultExperiment either)"
+        ),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
+fn an_algebraic_loop_through_direct_feedthrough_is_named_at_setup() {
+    let dir = tempfile::tempdir().unwrap();
+    // The Oscillator's acceleration depends directly on its force input; its position does not.
+    let pair = |output: &str| {
+        format!(
+            "stop_time = 0.1\nstep = 0.01\n[[instance]]\nname = \"m1\"\nfmu = \"{{oscillator}}\"\n[[instance]]\nname = \"m2\"\nfmu = \"{{oscillator}}\"\n[[connection]]\nfrom = \"m1.{output}\"\nto = \"m2.force\"\ngain = 0.5\n[[connection]]\nfrom = \"m2.{output}\"\nto = \"m1.force\"\ngain = 0.5\n"
+        )
+    };
+    let check = |text: &str| {
+        let system = write_system(dir.path(), text);
+        let output = Command::new(COSIM)
+            .args(["check", system.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", stderr(&output));
+        stderr(&output)
+    };
+    let warning = check(&pair("a"));
+    assert!(
+        warning.contains("algebraic loop through direct feedthrough: m1.a -> m2.force -> m2.a -> m1.force -> m1.a"),
+        "{warning}"
+    );
+    let quiet = check(&pair("x"));
+    assert!(!quiet.contains("algebraic loop"), "{quiet}");
+}

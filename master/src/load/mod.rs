@@ -1,9 +1,11 @@
 //! Loading a [`System`]: from a TOML system file ([`toml_file`]) or an SSP package
 //! ([`ssp`], translated into the same TOML), with CSV input signals ([`signals`]), every
-//! name resolved and every rule checked (`resolve`), and the command line's settings
+//! name resolved and every rule checked (`resolve`, with a warning for algebraic loops,
+//! `loops`), and the command line's settings
 //! ([`Overrides`]) on top.
 
 mod connections;
+mod loops;
 mod resolve;
 pub mod signals;
 pub mod ssp;

@@ -47,6 +47,13 @@ impl Resolver<'_> {
         }
         let instances = self.instances(&parsed.instances, &overrides.parameters)?;
         let connections = resolve_connections(&instances, &parsed.connections)?;
+        if let Some(cycle) = super::loops::find_loop(&instances, &connections) {
+            log::warn!(
+                "{}: algebraic loop through direct feedthrough: {}; Jacobi and Gauss-Seidel break it with the values of the previous communication point",
+                self.file.display(),
+                cycle.join(" -> ")
+            );
+        }
         let signals = self.signals(&instances, &connections, &parsed.inputs)?;
         let outputs = match &parsed.outputs {
             Some(names) => names
@@ -201,8 +208,16 @@ impl Resolver<'_> {
     }
 }
 
-/// Start, stop and step: the command line's, else the file's; the start time falls back
-/// on the first FMU's default experiment, then 0.
+/// The most communication steps a run may take: a billion steps of even the cheapest FMU
+/// take hours, so more is a typing slip (`step = 1e-300`), not a plan.
+pub const MAX_STEPS: f64 = 1e9;
+
+/// The smallest step relative to the largest time of the run: below it, adding the step to
+/// the time loses more than a thousandth of the step to rounding.
+const STEP_RESOLUTION: f64 = 1e3 * f64::EPSILON;
+
+/// Start, stop and step: the command line's, else the file's, else the first FMU's default
+/// experiment (the start time then falls back on 0).
 fn timing(
     instances: &[InstanceSpec],
     parsed: &SystemFile,
@@ -214,6 +229,7 @@ fn timing(
         .default_experiment
         .clone()
         .unwrap_or_default();
+    let from_fmu = format!("in instance \"{}\"'s DefaultExperiment", instances[0].name);
     let start_time = parsed
         .start_time
         .or(first_experiment.start_time)
@@ -221,11 +237,19 @@ fn timing(
     let stop_time = overrides
         .stop_time
         .or(parsed.stop_time)
-        .ok_or("stop_time is missing (give it in the file or with --stop-time)")?;
+        .or(first_experiment.stop_time)
+        .ok_or_else(|| {
+            format!("stop_time is missing (give it in the file or with --stop-time; it is not {from_fmu} either)")
+        })?;
     let step = overrides
         .step
         .or(parsed.step)
-        .ok_or("step is missing (give it in the file or with --step)")?;
+        .or(first_experiment.step_size)
+        .ok_or_else(|| {
+            format!(
+                "step is missing (give it in the file or with --step; it is not {from_fmu} either)"
+            )
+        })?;
     if !(start_time.is_finite() && stop_time.is_finite() && stop_time > start_time) {
         return Err(format!(
             "stop_time = {stop_time} s must be finite and after start_time = {start_time} s"
@@ -234,6 +258,18 @@ fn timing(
     if !(step.is_finite() && step > 0.0 && step <= stop_time - start_time) {
         return Err(format!(
             "step = {step} s must be > 0 and no longer than the run"
+        ));
+    }
+    let steps = (stop_time - start_time) / step;
+    if steps > MAX_STEPS {
+        return Err(format!(
+            "step = {step} s makes {steps:.3e} communication steps from {start_time} to {stop_time} s, more than the limit of {MAX_STEPS:e}"
+        ));
+    }
+    let largest_time = start_time.abs().max(stop_time.abs());
+    if step < STEP_RESOLUTION * largest_time {
+        return Err(format!(
+            "step = {step} s is too small for times up to {largest_time} s: the time would round by more than a thousandth of a step"
         ));
     }
     Ok(Timing {
