@@ -438,7 +438,7 @@ fn bad_input_signal_files_are_one_clear_line() {
     std::fs::write(&csv, "time,a.force\n0,1\n1,oops\n").unwrap();
     let bad_cell = system_error(&format!("{TWO}[[input]]\nfile = \"{}\"\n", csv.display()));
     assert!(
-        bad_cell.contains("line 3: every cell must be a number"),
+        bad_cell.contains("line 3, column a.force: \"oops\" is not a number"),
         "{bad_cell}"
     );
 }

@@ -511,3 +511,32 @@ fn an_algebraic_loop_through_direct_feedthrough_is_named_at_setup() {
     let quiet = check(&pair("x"));
     assert!(!quiet.contains("algebraic loop"), "{quiet}");
 }
+
+#[test]
+fn a_library_that_cannot_be_loaded_gets_the_loaders_reason_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = dir.path().join("garbage.fmu");
+    repack(
+        &oscillator_fmu(),
+        &fmu,
+        |entry, bytes| {
+            if entry.ends_with(".so") {
+                return Some((entry.to_owned(), b"not a library".to_vec()));
+            }
+            Some((entry.to_owned(), bytes))
+        },
+        &[],
+    );
+    let output = Command::new(COSIM)
+        .args(["info", fmu.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let message = stderr(&output);
+    assert!(!output.status.success());
+    assert_eq!(message.matches("cannot load").count(), 1, "{message}");
+    // glibc's reason for a file that is no ELF object.
+    assert!(
+        message.contains("file too short") || message.contains("invalid ELF header"),
+        "{message}"
+    );
+}

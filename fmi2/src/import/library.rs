@@ -26,6 +26,22 @@ pub enum ImportError {
     },
 }
 
+/// `error` followed by its causes, each once: libloading's own message is only
+/// "dlopen failed", and the dynamic loader's reason is its cause.
+fn with_causes(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut cause = error.source();
+    while let Some(error) = cause {
+        let message = error.to_string();
+        if !text.contains(&message) {
+            text.push_str(": ");
+            text.push_str(&message);
+        }
+        cause = error.source();
+    }
+    text
+}
+
 macro_rules! api {
     ($($name:ident : $ty:ty),* $(,)?) => {
         /// Every FMI 2.0 Co-Simulation function of one loaded library.
@@ -111,7 +127,7 @@ impl Library {
         // SAFETY: per the contract above.
         let library = unsafe { libloading::Library::new(path) }.map_err(|e| ImportError::Load {
             path: path.to_path_buf(),
-            reason: e.to_string(),
+            reason: with_causes(&e),
         })?;
         let api = Api::bind(&library, path)?;
         Ok(Self {

@@ -65,12 +65,13 @@ pub enum ImportError {
         message: String,
     },
     /// The library cannot be loaded or lacks a function.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Library {
         /// The FMU.
         path: PathBuf,
-        /// The loader's error (names a missing function).
-        source: fmi2::import::ImportError,
+        /// The loader's error (names a missing function, or says why dlopen failed); part
+        /// of this message, so not a separate cause that would print it twice.
+        error: fmi2::import::ImportError,
     },
 }
 
@@ -131,9 +132,9 @@ impl Fmu {
         }
         // SAFETY: loading an FMU's binary is what the user asked for by naming the FMU.
         let library =
-            unsafe { Library::load(&library_path) }.map_err(|source| ImportError::Library {
+            unsafe { Library::load(&library_path) }.map_err(|error| ImportError::Library {
                 path: path.to_path_buf(),
-                source,
+                error,
             })?;
         Ok(Self {
             description,

@@ -45,9 +45,25 @@ pub fn read(
         let record = record.map_err(|e| context(format!("line {line}: {e}")))?;
         let numbers: Vec<f64> = record
             .iter()
-            .map(|cell| cell.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| context(format!("line {line}: every cell must be a number")))?;
+            .enumerate()
+            .map(|(column, cell)| {
+                let kind = column
+                    .checked_sub(1)
+                    .map(|c| variables.get(c).map(|v| v.kind));
+                cell_value(cell, kind.flatten()).ok_or_else(|| {
+                    context(format!(
+                        "line {line}, column {}: \"{}\" is not {}",
+                        header.get(column).map_or("?", String::as_str),
+                        cell.trim(),
+                        if kind.flatten() == Some(BaseType::Boolean) {
+                            "a number, true or false"
+                        } else {
+                            "a number"
+                        }
+                    ))
+                })
+            })
+            .collect::<Result<_, _>>()?;
         if numbers.len() != header.len() || numbers.iter().any(|n| !n.is_finite()) {
             return Err(context(format!(
                 "line {line}: {} finite numbers expected",
@@ -73,4 +89,58 @@ pub fn read(
         .zip(columns)
         .map(|(variable, values)| InputSignal::new(path.clone(), variable, times.clone(), values))
         .collect())
+}
+
+/// The value of `cell` in a column of `kind` (`None` for the time): a number, or for a
+/// Boolean `true` or `false` in any case, as pandas and FMPy write them.
+fn cell_value(cell: &str, kind: Option<BaseType>) -> Option<f64> {
+    let cell = cell.trim();
+    if let Ok(number) = cell.parse::<f64>() {
+        return Some(number);
+    }
+    match kind {
+        Some(BaseType::Boolean) if cell.eq_ignore_ascii_case("true") => Some(1.0),
+        Some(BaseType::Boolean) if cell.eq_ignore_ascii_case("false") => Some(0.0),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use fmi2::model_description::BaseType;
+
+    use super::{cell_value, read};
+    use crate::system::VariableRef;
+
+    #[test]
+    fn a_boolean_column_of_true_and_false_drives_its_input() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("s.csv"), "time,a.on\n0,false\n1,True\n").unwrap();
+        let mut resolve = |path: &str| {
+            Ok(VariableRef {
+                instance: 0,
+                path: path.to_owned(),
+                value_reference: 3,
+                kind: BaseType::Boolean,
+                variability: fmi2::model_description::Variability::Discrete,
+                unit: None,
+            })
+        };
+        let signals = read(dir.path(), std::path::Path::new("s.csv"), &mut resolve).unwrap();
+        assert_eq!(signals[0].value_at(0.5), 0.0);
+        assert_eq!(signals[0].value_at(1.0), 1.0);
+    }
+
+    #[test]
+    fn booleans_read_true_and_false_as_well_as_numbers() {
+        let boolean = Some(BaseType::Boolean);
+        assert_eq!(cell_value(" true", boolean), Some(1.0));
+        assert_eq!(cell_value("False ", boolean), Some(0.0));
+        assert_eq!(cell_value("TRUE", boolean), Some(1.0));
+        assert_eq!(cell_value("1", boolean), Some(1.0));
+        assert_eq!(cell_value("yes", boolean), None);
+        assert_eq!(cell_value("true", Some(BaseType::Real)), None);
+        assert_eq!(cell_value("true", None), None);
+        assert_eq!(cell_value("2.5e-3", Some(BaseType::Real)), Some(2.5e-3));
+    }
 }
