@@ -197,8 +197,8 @@ fn a_signal_stops_the_run_at_a_communication_point_with_its_files_complete() {
 fn a_second_signal_ends_the_process_at_once() {
     let dir = tempfile::tempdir().unwrap();
     // Ten instances busy 1 s each per step, one after the other: a communication step takes
-    // 10 s, so two signals a moment apart both land inside one, and only the second can end
-    // the run before the step does.
+    // 10 s, so two signals 0.2 s apart both land inside one, and only the second can end the
+    // run before the step does.
     let mut text = String::from("stop_time = 100.0\nstep = 1.0\nalgorithm = \"gauss-seidel\"\n");
     for i in 0..10 {
         text.push_str(&format!(
@@ -212,6 +212,8 @@ fn a_second_signal_ends_the_process_at_once() {
     std::thread::sleep(Duration::from_millis(300));
     let first = Instant::now();
     signal(&child, "INT");
+    // Apart, since a signal sent while the same one is still pending merges with it.
+    std::thread::sleep(Duration::from_millis(200));
     signal(&child, "INT");
     let status = wait_end(&mut child);
     assert_eq!(status.code(), Some(130), "{status}");
