@@ -52,6 +52,12 @@
         <Item name="moving" value="2" description="Scenario B: the wing swings to its air-brake angle"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="AtStandstill" description="What the car does once it has stopped">
+      <Enumeration>
+        <Item name="terminate" value="1" description="The run ends: fmi2DoStep returns fmi2Discard with fmi2Terminated"/>
+        <Item name="hold" value="2" description="The car stays at rest where it stopped and every step returns fmi2OK"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Initialization, reset, termination and other events of a run"/>
@@ -190,7 +196,7 @@
     <ScalarVariable name="friction_speed_decay" valueReference="42" description="Friction decay with sliding speed (MF-Tyre LMUV): mu / (1 + decay Vs / 16.7 m/s)" causality="parameter" variability="fixed">
       <Real min="0" start="0.13"/>
     </ScalarVariable>
-    <ScalarVariable name="stop_speed" valueReference="40" description="Speed below which the car counts as stopped and the run ends" causality="parameter" variability="fixed">
+    <ScalarVariable name="stop_speed" valueReference="40" description="Speed below which the car counts as stopped (at_standstill says what follows)" causality="parameter" variability="fixed">
       <Real unit="m/s" min="5e-324" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="substep" valueReference="41" description="Internal integration substep" causality="parameter" variability="fixed">
@@ -201,6 +207,9 @@
     </ScalarVariable>
     <ScalarVariable name="wing_mode" valueReference="1" description="What the rear wing does at the braking decision" causality="parameter" variability="fixed">
       <Enumeration declaredType="WingMode" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="at_standstill" valueReference="2" description="What the car does once stopped: end the run, or stay at rest with every step fmi2OK" causality="parameter" variability="fixed">
+      <Enumeration declaredType="AtStandstill" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="aero_Fx" valueReference="100" description="Aerodynamic longitudinal force on the body (ISO 8855; drag is negative)" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
@@ -280,10 +289,9 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="50" dependencies="" dependenciesKind=""/>
       <Unknown index="51" dependencies="" dependenciesKind=""/>
-      <Unknown index="52"/>
-      <Unknown index="53" dependencies="" dependenciesKind=""/>
+      <Unknown index="52" dependencies="" dependenciesKind=""/>
+      <Unknown index="53"/>
       <Unknown index="54" dependencies="" dependenciesKind=""/>
       <Unknown index="55" dependencies="" dependenciesKind=""/>
       <Unknown index="56" dependencies="" dependenciesKind=""/>
@@ -291,7 +299,7 @@
       <Unknown index="58" dependencies="" dependenciesKind=""/>
       <Unknown index="59" dependencies="" dependenciesKind=""/>
       <Unknown index="60" dependencies="" dependenciesKind=""/>
-      <Unknown index="61"/>
+      <Unknown index="61" dependencies="" dependenciesKind=""/>
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
@@ -300,11 +308,11 @@
       <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
-      <Unknown index="70" dependencies="" dependenciesKind=""/>
+      <Unknown index="70"/>
       <Unknown index="71" dependencies="" dependenciesKind=""/>
+      <Unknown index="72" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="50"/>
       <Unknown index="51"/>
       <Unknown index="52"/>
       <Unknown index="53"/>
@@ -326,6 +334,7 @@
       <Unknown index="69"/>
       <Unknown index="70"/>
       <Unknown index="71"/>
+      <Unknown index="72"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

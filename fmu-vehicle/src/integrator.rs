@@ -1,11 +1,11 @@
 //! Time stepping: each communication step is split into fixed internal substeps, so results
 //! do not depend on the communication step for inputs held over it; the run ends when the car
-//! has stopped.
+//! has stopped, or with [`AtStandstill::Hold`] the car stays at rest from there on.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::{AeroLoads, Evaluation, Model, VehicleState};
-use crate::params::{VehicleParameters, WingMode};
+use crate::params::{AtStandstill, VehicleParameters, WingMode};
 
 /// How a communication step ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,9 +82,25 @@ impl Simulation {
             .evaluate(state, &self.aero, time, self.eval.ax, drive)
     }
 
+    /// Whether the car has stopped and stays at rest ([`AtStandstill::Hold`]).
+    pub fn held(&self) -> bool {
+        self.stopped && self.model.params.at_standstill == AtStandstill::Hold
+    }
+
     /// Re-evaluates forces and accelerations at the current state (after an input change).
+    /// A held car does not accelerate whatever the loads: its brakes and the road hold it.
     pub fn refresh(&mut self) {
-        self.eval = self.evaluate(&self.state, self.time);
+        let mut eval = self.evaluate(&self.state, self.time);
+        if self.held() {
+            eval.ax = 0.0;
+            eval.heave_acc = 0.0;
+            eval.pitch_acc = 0.0;
+            eval.z_front_acc = 0.0;
+            eval.z_rear_acc = 0.0;
+            eval.omega_front_acc = 0.0;
+            eval.omega_rear_acc = 0.0;
+        }
+        self.eval = eval;
     }
 
     /// Sets the aerodynamic loads and re-evaluates.
@@ -115,6 +131,9 @@ impl Simulation {
                 self.state.omega_rear = 0.0;
                 self.time = after;
                 self.stopped = true;
+                if self.held() {
+                    self.come_to_rest();
+                }
                 self.refresh();
                 return Advance::Stopped(after);
             }
@@ -122,6 +141,21 @@ impl Simulation {
         self.time = time + step;
         self.refresh();
         Advance::Complete
+    }
+
+    /// Freezes the body and the unsprung masses where they are: every remaining rate zero.
+    fn come_to_rest(&mut self) {
+        let state = &mut self.state;
+        state.heave_rate = 0.0;
+        state.pitch_rate = 0.0;
+        state.vz_front = 0.0;
+        state.vz_rear = 0.0;
+    }
+
+    /// Moves a held car's clock to `time` (s), the end of a step; the car does not move.
+    pub fn hold_until(&mut self, time: f64) {
+        self.time = time;
+        self.refresh();
     }
 
     /// Wing angle relative to the body (rad) and its rate (rad/s) at the current time: in
@@ -213,6 +247,71 @@ mod tests {
         let mut sim = Simulation::start(stationary, AeroLoads::NONE, 0.0).expect("starts");
         sim.time = 1.0;
         assert_eq!(sim.wing(), (0.0, 0.0));
+    }
+
+    /// Brakes from 10 m/s in steps of 5 ms until the car stops; returns the time (s).
+    fn brake_until_stopped(sim: &mut Simulation) -> f64 {
+        let step = 0.005;
+        for n in 0..800 {
+            if let Advance::Stopped(_) = sim.advance(n as f64 * step, step) {
+                return (n + 1) as f64 * step;
+            }
+        }
+        panic!("the car did not stop in 4 s");
+    }
+
+    #[test]
+    fn a_held_car_stays_where_it_stopped_whatever_the_loads() {
+        let params = VehicleParameters {
+            initial_speed: 10.0,
+            at_standstill: AtStandstill::Hold,
+            ..VehicleParameters::DEFAULT
+        };
+        let mut sim = Simulation::start(params, AeroLoads::NONE, 0.0).expect("starts");
+        let end = brake_until_stopped(&mut sim);
+        assert!(sim.held());
+        let rest = sim.state;
+        assert_eq!(
+            [
+                rest.vx,
+                rest.heave_rate,
+                rest.pitch_rate,
+                rest.vz_front,
+                rest.vz_rear
+            ],
+            [0.0; 5]
+        );
+        assert_eq!([rest.omega_front, rest.omega_rear], [0.0; 2]);
+        // A held car neither moves nor accelerates, under a headwind's drag or a tailwind's
+        // push alike.
+        for (n, fx) in [-300.0, 0.0, 300.0]
+            .into_iter()
+            .cycle()
+            .take(300)
+            .enumerate()
+        {
+            sim.set_aero(AeroLoads {
+                fx,
+                fz: -200.0,
+                my: 50.0,
+            });
+            sim.hold_until(end + (n + 1) as f64 * 0.005);
+            assert_eq!(sim.state, rest, "step {n} after the stop");
+            assert_eq!(sim.eval.ax, 0.0, "step {n} after the stop");
+            assert_eq!([sim.eval.heave_acc, sim.eval.pitch_acc], [0.0; 2]);
+        }
+        // The default ends the run instead: the car is stopped, not held.
+        let mut ends = Simulation::start(
+            VehicleParameters {
+                initial_speed: 10.0,
+                ..VehicleParameters::DEFAULT
+            },
+            AeroLoads::NONE,
+            0.0,
+        )
+        .expect("starts");
+        assert_eq!(brake_until_stopped(&mut ends), end);
+        assert!(ends.stopped && !ends.held());
     }
 
     #[test]

@@ -3,6 +3,12 @@
 //! study's torque ramp (lock or ABS), and the rear wing's actuator, driven by aerodynamic
 //! loads from the Flow FMU.
 //!
+//! When the car stops, the parameter `at_standstill` decides what follows: `terminate` (the
+//! default) ends the run, `fmi2DoStep` returning fmi2Discard with fmi2Terminated; `hold`
+//! keeps the car at rest where it stopped and returns fmi2OK from every later step, for hosts
+//! that treat fmi2Discard as an error (fmu-manipulation-toolbox's container) and run on to
+//! their own stop time.
+//!
 //! Modules: [`params`] (every default, with its source), [`tyre`], [`suspension`],
 //! [`brakes`], [`model`] (equations of motion), [`integrator`] (substeps, standstill), and
 //! this file: the FMI variables and the `Slave`.
@@ -24,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use integrator::{Advance, Simulation};
 use model::AeroLoads;
-use params::{BrakeMode, VehicleParameters, WingMode, limits};
+use params::{AtStandstill, BrakeMode, VehicleParameters, WingMode, limits};
 
 /// The Vehicle slave: parameters, the held aerodynamic inputs and the running simulation.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -130,6 +136,7 @@ mod vr {
     // Integer.
     pub const BRAKE_MODE: u32 = 0;
     pub const WING_MODE: u32 = 1;
+    pub const AT_STANDSTILL: u32 = 2;
     // Boolean.
     pub const STOPPED: u32 = 0;
 }
@@ -146,6 +153,10 @@ fn brake_mode_value(mode: BrakeMode) -> i32 {
 }
 
 fn wing_mode_value(mode: WingMode) -> i32 {
+    mode as i32
+}
+
+fn at_standstill_value(mode: AtStandstill) -> i32 {
     mode as i32
 }
 
@@ -193,6 +204,22 @@ impl Slave for Vehicle {
                         "moving",
                         WingMode::Moving as i32,
                         "Scenario B: the wing swings to its air-brake angle",
+                    ),
+                ],
+            },
+            EnumerationTypeInfo {
+                name: "AtStandstill",
+                description: "What the car does once it has stopped",
+                items: &[
+                    (
+                        "terminate",
+                        AtStandstill::Terminate as i32,
+                        "The run ends: fmi2DoStep returns fmi2Discard with fmi2Terminated",
+                    ),
+                    (
+                        "hold",
+                        AtStandstill::Hold as i32,
+                        "The car stays at rest where it stopped and every step returns fmi2OK",
                     ),
                 ],
             },
@@ -402,7 +429,7 @@ impl Slave for Vehicle {
             .min(limits::NON_NEGATIVE_MIN)
             .start(D.tyre.friction_speed_decay),
         V::real_parameter("stop_speed", vr::STOP_SPEED, |s| s.params.stop_speed, |s, v| s.params.stop_speed = v)
-            .describe("Speed below which the car counts as stopped and the run ends")
+            .describe("Speed below which the car counts as stopped (at_standstill says what follows)")
             .unit("m/s")
             .greater_than(limits::POSITIVE_ABOVE)
             .start(D.stop_speed),
@@ -422,6 +449,11 @@ impl Slave for Vehicle {
         })
         .describe("What the rear wing does at the braking decision")
         .start_integer(D.wing_mode as i32),
+        V::enumeration_parameter("at_standstill", vr::AT_STANDSTILL, "AtStandstill", |s| at_standstill_value(s.params.at_standstill), |s, v| {
+            s.params.at_standstill = if v == AtStandstill::Hold as i32 { AtStandstill::Hold } else { AtStandstill::Terminate }
+        })
+        .describe("What the car does once stopped: end the run, or stay at rest with every step fmi2OK")
+        .start_integer(D.at_standstill as i32),
         V::real_input("aero_Fx", vr::AERO_FX, |s| s.aero.fx, |s, v| s.set_aero(|a| a.fx = v))
             .describe("Aerodynamic longitudinal force on the body (ISO 8855; drag is negative)")
             .unit("N")
@@ -486,6 +518,10 @@ impl Slave for Vehicle {
     }
 
     fn do_step(&mut self, time: f64, step: f64, log: &Logger) -> Result<StepOutcome, SlaveError> {
+        if self.sim.held() {
+            self.sim.hold_until(time + step);
+            return Ok(StepOutcome::Complete);
+        }
         if self.sim.stopped {
             return Ok(StepOutcome::Terminate {
                 time: self.sim.time,
@@ -499,6 +535,10 @@ impl Slave for Vehicle {
                     "the car stopped at t = {at} s after {} m",
                     self.sim.state.x - self.sim.start_x
                 ));
+                if self.sim.held() {
+                    self.sim.hold_until(time + step);
+                    return Ok(StepOutcome::Complete);
+                }
                 Ok(StepOutcome::Terminate {
                     time: at,
                     reason: "the car has stopped".into(),

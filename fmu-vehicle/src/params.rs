@@ -46,6 +46,18 @@ pub enum WingMode {
     Moving = 2,
 }
 
+/// What the car does once it has stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AtStandstill {
+    /// The run ends at the stop: `fmi2DoStep` returns fmi2Discard with fmi2Terminated, and
+    /// every later step repeats it.
+    Terminate = 1,
+    /// The car stays at rest where it stopped (position, heave and pitch frozen, every speed
+    /// and rate zero, no acceleration), and every step returns fmi2OK: for hosts that treat
+    /// fmi2Discard as an error and run to their own stop time.
+    Hold = 2,
+}
+
 /// The vehicle's parameters (SI units).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VehicleParameters {
@@ -112,6 +124,8 @@ pub struct VehicleParameters {
     pub initial_speed: f64,
     /// Speed below which the car counts as stopped (m/s).
     pub stop_speed: f64,
+    /// What the car does once stopped: end the run (the default) or stay at rest.
+    pub at_standstill: AtStandstill,
     /// Internal integration substep (s); communication steps are split into substeps of
     /// this length (a step that is not a whole number of substeps uses equal, slightly
     /// shorter ones).
@@ -156,6 +170,7 @@ impl VehicleParameters {
         wing_delay: 0.0,
         initial_speed: 40.31,
         stop_speed: 0.01,
+        at_standstill: AtStandstill::Terminate,
         substep: 2.0e-4,
     };
 

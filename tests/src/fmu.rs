@@ -65,6 +65,23 @@ impl LoadedFmu {
         &self.description.guid
     }
 
+    /// The value of the item `item` of the enumeration type `type_name`; panics if the model
+    /// description declares no such type or item.
+    pub fn enumeration_item(&self, type_name: &str, item: &str) -> i32 {
+        self.description
+            .type_definitions
+            .iter()
+            .flat_map(|types| &types.simple_types)
+            .find(|t| t.name == type_name)
+            .and_then(|t| t.enumeration.as_ref())
+            .unwrap_or_else(|| panic!("no enumeration type \"{type_name}\""))
+            .items
+            .iter()
+            .find(|i| i.name == item)
+            .unwrap_or_else(|| panic!("enumeration {type_name} has no item \"{item}\""))
+            .value
+    }
+
     /// The value reference of a variable by name; panics if there is none.
     pub fn vr(&self, name: &str) -> u32 {
         self.description

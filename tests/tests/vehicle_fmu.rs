@@ -1,6 +1,7 @@
 //! The packaged Vehicle FMU through its C ABI: results independent of the communication
-//! step, a clean end of the run at standstill, fmpy's validation, and the braking figures of
-//! the study's scenario A with zero aero and with a speed-squared stand-in aero law.
+//! step, a clean end of the run at standstill (or, with `at_standstill = hold`, the car at
+//! rest and fmi2OK after it), fmpy's validation, and the braking figures of the study's
+//! scenario A with zero aero and with a speed-squared stand-in aero law.
 
 use e2e::artifacts::vehicle_fmu;
 use e2e::fmu::LoadedFmu;
@@ -187,4 +188,93 @@ fn saved_and_serialized_states_reproduce_a_stop_bit_for_bit() {
     assert_eq!(copy, first, "serialized state in another instance");
     assert_eq!(instance.free_state(&mut saved), fmi2Status::OK);
     assert_eq!(other.free_state(&mut restored), fmi2Status::OK);
+}
+
+/// Brakes from 10 m/s with `at_standstill` set to `item`, stepping 0.005 s up to 4 s or
+/// until a step does not return OK; returns the statuses and, after each step, the outputs
+/// that say whether the car moves.
+fn brake_to_standstill(fmu: &LoadedFmu, item: &str) -> (Vec<fmi2Status>, Vec<[f64; 8]>) {
+    let instance = instantiate(fmu, item);
+    instance.set_reals(&[("v0", 10.0)]);
+    assert_eq!(
+        instance.set_integer(
+            &[fmu.vr("at_standstill")],
+            &[fmu.enumeration_item("AtStandstill", item)]
+        ),
+        fmi2Status::OK
+    );
+    instance.initialize(0.0, None);
+    let step = 0.005;
+    let (mut statuses, mut rows) = (Vec::new(), Vec::new());
+    for n in 0..800 {
+        let status = instance.do_step(n as f64 * step, step);
+        statuses.push(status);
+        let values = instance.reals(&[
+            "x",
+            "vx",
+            "ax",
+            "heave",
+            "heave_rate",
+            "pitch",
+            "pitch_rate",
+            "omega_front",
+        ]);
+        rows.push(values.try_into().expect("eight outputs"));
+        if status != fmi2Status::OK {
+            if item == "terminate" {
+                assert_eq!(
+                    instance.boolean_status(fmi2StatusKind::TERMINATED),
+                    (fmi2Status::OK, fmi2True)
+                );
+            }
+            break;
+        }
+    }
+    (statuses, rows)
+}
+
+#[test]
+fn at_standstill_terminate_ends_the_run_and_hold_stays_at_rest_with_ok() {
+    let fmu = LoadedFmu::load(&vehicle_fmu());
+    let declared = fmu
+        .description
+        .variable("at_standstill")
+        .and_then(|v| v.enumeration.as_ref());
+    assert_eq!(
+        declared.and_then(|e| e.start),
+        Some(fmu.enumeration_item("AtStandstill", "terminate")),
+        "terminate is the default"
+    );
+
+    let (statuses, terminating) = brake_to_standstill(&fmu, "terminate");
+    let stop = statuses.len() - 1;
+    assert_eq!(statuses[stop], fmi2Status::DISCARD, "the last step");
+    assert!(statuses[..stop].iter().all(|s| *s == fmi2Status::OK));
+
+    let (statuses, rows) = brake_to_standstill(&fmu, "hold");
+    assert_eq!(
+        statuses.len(),
+        800,
+        "hold runs to the end; the last step returned {:?}",
+        statuses.last()
+    );
+    assert!(statuses.iter().all(|s| *s == fmi2Status::OK));
+    println!(
+        "stopped after {} steps of 0.005 s at x = {:.3} m; held {} steps more",
+        stop + 1,
+        terminating[stop][0],
+        800 - stop - 1
+    );
+    assert!(stop + 1 < 400, "the stop leaves at least 2 s of holding");
+    // Up to the stop, hold and terminate are the same car, bit for bit, and they stop at the
+    // same place (the hold zeroes the body's remaining rates at the stop).
+    assert_eq!(rows[..stop], terminating[..stop]);
+    assert_eq!(rows[stop][..2], terminating[stop][..2]);
+    // From the stop on: the same place, no speed, no acceleration, nothing moving.
+    let held = rows[stop];
+    assert_eq!(held[1], 0.0, "vx");
+    for (n, row) in rows.iter().enumerate().skip(stop) {
+        assert_eq!(row, &held, "step {n} after the stop");
+    }
+    assert_eq!([held[2], held[4], held[6], held[7]], [0.0; 4]);
 }
