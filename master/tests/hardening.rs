@@ -184,7 +184,12 @@ fn a_signal_stops_the_run_at_a_communication_point_with_its_files_complete() {
             .unwrap()
             .parse()
             .unwrap();
-        assert_eq!(last, at, "the last row is the point the run stopped at");
+        // serde_json reads a float to within an ulp (its exact reading is a feature we do not
+        // build), so the two can differ in the last bit.
+        assert!(
+            (last - at).abs() <= f64::EPSILON * at.abs(),
+            "the last row, at {last} s, is the point the run stopped at, {at} s"
+        );
         assert!(
             unpack_dirs(&tmp).is_empty(),
             "SIG{name} left {:?}",
@@ -315,7 +320,8 @@ parameters = { x0 = 2.2e-308, m = 1e300, k = 3.0e-7, c = 1e-300 }
         .flat_map(|l| l.split(','))
         .map(|cell| cell.parse::<f64>().unwrap().to_bits())
         .collect();
-    // The same cells as Python's float, NumPy (genfromtxt) and FMPy (read_csv) read them.
+    // The same cells as Python's float, NumPy (genfromtxt), FMPy (read_csv) and pandas read
+    // them.
     let script = r#"
 import csv, struct, sys
 import numpy as np
@@ -330,6 +336,9 @@ table = np.genfromtxt(path, delimiter=',', skip_header=1)
 print(' '.join(map(str, bits(table.ravel()))))
 traj = read_csv(path)
 print(' '.join(map(str, bits(v for row in traj for v in row))))
+import pandas
+frame = pandas.read_csv(path, float_precision='round_trip')
+print(' '.join(map(str, bits(frame.to_numpy().ravel()))))
 "#;
     let python = Command::new(venv_python())
         .args(["-c", script, csv.to_str().unwrap()])
@@ -338,8 +347,8 @@ print(' '.join(map(str, bits(v for row in traj for v in row))))
     assert!(python.status.success(), "{}", stderr(&python));
     let printed = String::from_utf8(python.stdout).unwrap();
     let readers: Vec<&str> = printed.lines().collect();
-    assert_eq!(readers.len(), 3);
-    for (reader, line) in ["float", "numpy", "fmpy"].iter().zip(readers) {
+    assert_eq!(readers.len(), 4);
+    for (reader, line) in ["float", "numpy", "fmpy", "pandas"].iter().zip(readers) {
         let theirs: Vec<u64> = line.split(' ').map(|b| b.parse().unwrap()).collect();
         assert_eq!(theirs, ours, "{reader} reads other bits");
     }

@@ -31,10 +31,16 @@ pub(crate) fn write_error(path: &Path) -> impl Fn(std::io::Error) -> WriteError 
 
 /// Appends `value` to `out` in its shortest form that reads back to the same bits: Rust's
 /// shortest round-trip digits, with an exponent where that is shorter (`2.2e-308`, not 300
-/// digits, and `1e-3`), the plain form where the two are as long (`0.01`, `100`). Python's `float`, NumPy, pandas and
-/// FMPy read both forms, as does Rust's `parse::<f64>`.
+/// digits, and `1e-3`), the plain form where the two are as long (`0.01`, `100`); negative
+/// zero is `-0.0`. Python's `float`, NumPy, pandas (with `float_precision="round_trip"`) and
+/// FMPy read every form to the same bits, as does Rust's `parse::<f64>`.
 pub fn push_real(out: &mut String, value: f64) {
     use std::fmt::Write as _;
+    if value == 0.0 && value.is_sign_negative() {
+        // Not `-0`, which readers that guess a column's type (pandas) take for the integer 0.
+        out.push_str("-0.0");
+        return;
+    }
     let start = out.len();
     let _ = write!(out, "{value}");
     let plain = out.len() - start;
@@ -76,7 +82,8 @@ mod tests {
         assert_eq!(real_text(0.01), "0.01");
         assert_eq!(real_text(100.0), "100");
         assert_eq!(real_text(1234.5), "1234.5");
-        assert_eq!(real_text(-0.0), "-0");
+        assert_eq!(real_text(-0.0), "-0.0");
+        assert_eq!(real_text(0.0), "0");
         assert_eq!(real_text(1.5e-7), "1.5e-7");
         for value in [
             2.2e-308,
