@@ -200,16 +200,31 @@ fn main() -> ExitCode {
         max_bytes: cli.max_unpacked_bytes,
         max_entries: cli.max_fmu_entries,
     });
-    match run_command(cli) {
+    // Installed for every command, so that a signal during any of them (an unpacking FMU,
+    // a run, a sweep) lets it end through its normal path, which removes its temp dirs.
+    let interrupt = match Interrupt::install() {
+        Ok(interrupt) => interrupt,
+        Err(error) => {
+            tell!("error: cannot install the signal handlers: {error}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let code = match run_command(cli, &interrupt) {
         Ok(code) => code,
         Err(error) => {
             tell!("error: {error:#}");
             ExitCode::FAILURE
         }
+    };
+    if interrupt.requested() {
+        // info, check and export-ssp do not look at the request: they end as they would,
+        // only with the signal's exit code.
+        return ExitCode::from(interrupt.exit_code());
     }
+    code
 }
 
-fn run_command(cli: Cli) -> Result<ExitCode> {
+fn run_command(cli: Cli, interrupt: &Interrupt) -> Result<ExitCode> {
     match cli.command {
         Command::Info { fmu } => {
             let fmu = Fmu::load(&fmu)?;
@@ -237,7 +252,6 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
             quiet,
             preload,
         } => {
-            let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
             for library in &preload {
                 master::import::preload::load_global(library)?;
             }
@@ -296,13 +310,13 @@ fn run_command(cli: Cli) -> Result<ExitCode> {
                 return Ok(ExitCode::from(interrupt.exit_code()));
             }
         }
-        Command::Sweep { action } => return sweep(action),
+        Command::Sweep { action } => return sweep(action, interrupt),
     }
     Ok(ExitCode::SUCCESS)
 }
 
 /// `cosim sweep ...`.
-fn sweep(action: SweepAction) -> Result<ExitCode> {
+fn sweep(action: SweepAction, interrupt: &Interrupt) -> Result<ExitCode> {
     let layout = |sweep: &Sweep, out: Option<PathBuf>| {
         Layout::new(out.unwrap_or_else(|| Layout::default_root(&sweep.name)))
     };
@@ -330,7 +344,6 @@ fn sweep(action: SweepAction) -> Result<ExitCode> {
         } => {
             let sweep = Sweep::load(&file)?;
             let layout = layout(&sweep, out);
-            let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
             let options = ExecuteOptions {
                 cosim: std::env::current_exe().context("cannot find the cosim binary")?,
                 jobs: jobs.unwrap_or_else(|| default_jobs(sweep.threads_per_case)),

@@ -391,9 +391,9 @@ fn info_lists_a_variable_whose_name_and_unit_are_longer_than_any_format_width() 
 #[test]
 fn an_archive_bomb_is_streamed_to_disk_within_a_memory_limit_and_refused_beyond_the_size_limit() {
     let dir = tempfile::tempdir().unwrap();
-    // 160 MB of zeros, deflated to about 160 kB, next to the Oscillator's own entries.
+    // 120 MB of zeros, deflated to about 120 kB, next to the Oscillator's own entries.
     let bomb = dir.path().join("bomb.fmu");
-    let zeros = vec![0u8; 160 << 20];
+    let zeros = vec![0u8; 120 << 20];
     repack(
         &oscillator_fmu(),
         &bomb,
@@ -403,13 +403,13 @@ fn an_archive_bomb_is_streamed_to_disk_within_a_memory_limit_and_refused_beyond_
     drop(zeros);
     let tmp = dir.path().join("tmp");
     std::fs::create_dir(&tmp).unwrap();
-    // Under a 100 MB address-space limit (`info` needs less than 50 MB): reading the entry
+    // Under an 80 MB address-space limit (`info` needs less than 50 MB): reading the entry
     // whole would abort.
     let info = |extra: &str| {
         Command::new("sh")
             .arg("-c")
             .arg(format!(
-                "ulimit -v 100000 && exec \"$0\" info \"$1\" {extra}"
+                "ulimit -v 80000 && exec \"$0\" info \"$1\" {extra}"
             ))
             .arg(COSIM)
             .arg(&bomb)
@@ -425,11 +425,24 @@ fn an_archive_bomb_is_streamed_to_disk_within_a_memory_limit_and_refused_beyond_
     assert!(!output.status.success());
     assert!(message.contains("bomb.fmu"), "{message}");
     assert!(message.contains("limit of 100000000 bytes"), "{message}");
-    assert_eq!(
-        std::fs::read_dir(&tmp).unwrap().count(),
-        0,
-        "unpack dirs left behind"
-    );
+    assert!(unpack_dirs(&tmp).is_empty(), "left {:?}", unpack_dirs(&tmp));
+    // A signal while the bomb unpacks: info ends with the signal's code, its directory gone.
+    let mut child = Command::new(COSIM)
+        .args(["info", bomb.to_str().unwrap()])
+        .env("TMPDIR", &tmp)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let began = Instant::now();
+    while unpack_dirs(&tmp).is_empty() && child.try_wait().unwrap().is_none() {
+        assert!(began.elapsed() < PATIENCE, "info never unpacked");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    signal(&child, "TERM");
+    let status = wait_end(&mut child);
+    assert_eq!(status.code(), Some(143), "{status}");
+    assert!(unpack_dirs(&tmp).is_empty(), "left {:?}", unpack_dirs(&tmp));
 }
 
 #[test]
