@@ -9,6 +9,7 @@ use fmi2::{Logger, SlaveError};
 use serde::{Deserialize, Serialize};
 
 use crate::parameters::FlowParameters;
+use crate::step_budget;
 use crate::warmup::developed_flow;
 
 /// The running flow and its flow-field output.
@@ -40,14 +41,23 @@ impl CfdFlow {
         Ok(flow)
     }
 
-    /// Advances from `time` to `time + step` (s) with the inputs given at `time`.
+    /// Advances from `time` to `time + step` (s) with the inputs given at `time`; fails
+    /// before any lattice step when the step would take more lattice steps than
+    /// [`step_budget::MAX_LATTICE_STEPS`].
     pub fn step(
         &mut self,
+        params: &FlowParameters,
         inputs: &Kinematics,
         time: f64,
         step: f64,
         log: &Logger,
     ) -> Result<(), SlaveError> {
+        step_budget::check(
+            &self.simulation,
+            params,
+            step,
+            &format!("this {step} s step"),
+        )?;
         self.simulation
             .advance(inputs, time, step)
             .map_err(|e| SlaveError::new(e.to_string()))?;

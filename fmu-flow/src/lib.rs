@@ -13,6 +13,7 @@ pub mod cfd;
 pub mod parameters;
 pub mod quasi_steady;
 pub mod settings;
+pub mod step_budget;
 pub mod variables;
 pub mod warmup;
 
@@ -162,7 +163,9 @@ impl Slave for Flow {
 
     fn do_step(&mut self, time: f64, step: f64, log: &Logger) -> Result<StepOutcome, SlaveError> {
         match self.aerodynamics.as_mut() {
-            Some(Aerodynamics::Cfd(flow)) => flow.step(&self.inputs, time, step, log)?,
+            Some(Aerodynamics::Cfd(flow)) => {
+                flow.step(&self.params, &self.inputs, time, step, log)?
+            }
             Some(Aerodynamics::QuasiSteady(model)) => model.advance(&self.inputs, step),
             None => return Err(SlaveError::new("the flow was not initialized")),
         }

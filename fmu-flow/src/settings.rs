@@ -18,6 +18,17 @@ impl FlowParameters {
             .map_err(|e: geometry::UnknownConfiguration| SlaveError::new(e.to_string()))
     }
 
+    /// The fastest free-stream speed of the run (m/s), which sets the lattice time step, with
+    /// the variable that gives it: `max_speed` when positive, else the initial `speed`
+    /// (`initial_speed`, m/s).
+    pub fn fastest_speed(&self, initial_speed: f64) -> (&'static str, f64) {
+        if self.max_speed > 0.0 {
+            ("max_speed", self.max_speed)
+        } else {
+            ("speed", initial_speed)
+        }
+    }
+
     /// The solver settings for the initial kinematics `k`, with the configuration's resource
     /// files (the car's outlines) read from `resources`.
     ///
@@ -50,11 +61,7 @@ impl FlowParameters {
                 *length = given;
             }
         }
-        let fastest_speed = if self.max_speed > 0.0 {
-            self.max_speed
-        } else {
-            k.speed
-        };
+        let (_, fastest_speed) = self.fastest_speed(k.speed);
         let span = if self.span == 0.0 {
             geometry.span
         } else {

@@ -9,6 +9,7 @@ use flow_solver::simulation::{FlowSettings, FlowSimulation};
 use fmi2::{Logger, SlaveError};
 
 use crate::parameters::FlowParameters;
+use crate::step_budget;
 use cache::WarmupCache;
 
 /// The warm-up cache the `cache_dir` parameter selects, if any.
@@ -22,7 +23,8 @@ fn selected_cache(params: &FlowParameters) -> Option<WarmupCache> {
 
 /// The flow at `start_time` (s) for `settings` and the initial `inputs`, developed for the
 /// `warmup_time` of `params`: from the cache, or built and warmed up (then cached; a failure to
-/// store only warns). `describe` sees the flow once it exists, before any warm-up step.
+/// store only warns; a warm-up of more lattice steps than [`step_budget::MAX_LATTICE_STEPS`]
+/// fails before it starts). `describe` sees the flow once it exists, before any warm-up step.
 pub fn developed_flow(
     params: &FlowParameters,
     settings: &FlowSettings,
@@ -45,6 +47,12 @@ pub fn developed_flow(
     let mut simulation = FlowSimulation::new(settings.clone(), *inputs, start_time)
         .map_err(|e| SlaveError::new(e.to_string()))?;
     describe(&simulation);
+    step_budget::check(
+        &simulation,
+        params,
+        warmup_time,
+        &format!("the warm-up of warmup_time = {warmup_time} s"),
+    )?;
     simulation
         .warm_up(inputs, warmup_time)
         .map_err(|e| SlaveError::new(e.to_string()))?;
