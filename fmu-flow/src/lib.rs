@@ -166,7 +166,7 @@ impl Slave for Flow {
             Some(Aerodynamics::Cfd(flow)) => {
                 flow.step(&self.params, &self.inputs, time, step, log)?
             }
-            Some(Aerodynamics::QuasiSteady(model)) => model.advance(&self.inputs, step),
+            Some(Aerodynamics::QuasiSteady(model)) => model.advance(&self.inputs, step, log),
             None => return Err(SlaveError::new("the flow was not initialized")),
         }
         Ok(StepOutcome::Complete)

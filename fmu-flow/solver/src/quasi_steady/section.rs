@@ -162,6 +162,13 @@ impl SectionMap {
     }
 }
 
+/// The angle of attack (rad) of the relative wind a section moving across the stream sees,
+/// the angle its map is read at: atan(heave_rate / speed). `None` at rest, where there is no
+/// wind and no load.
+pub fn angle_of_attack(k: &Kinematics) -> Option<f64> {
+    (k.speed != 0.0).then(|| (k.heave_rate / k.speed).atan())
+}
+
 /// The quasi-steady model of a running section: the map, the air and the span.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SectionQuasiSteady {
@@ -190,10 +197,9 @@ impl SectionQuasiSteady {
 
     /// The loads (N) at the kinematics `k`: the section's, on the body; none at rest.
     pub fn loads_at(&self, k: &Kinematics) -> PartLoads {
-        if k.speed == 0.0 {
+        let Some(alpha) = angle_of_attack(k) else {
             return PartLoads::default();
-        }
-        let alpha = (k.heave_rate / k.speed).atan();
+        };
         let (lateral, along) = self.map.coefficients(alpha);
         let scale = 0.5 * self.density * k.speed * k.speed.abs() * self.map.depth * self.span;
         PartLoads {

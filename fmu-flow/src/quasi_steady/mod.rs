@@ -1,7 +1,8 @@
 //! The `quasi-steady` model: the loads from the configuration's coefficient map (steady CFD)
 //! times the dynamic pressure, with no flow solved. The car's map runs over wing angle, pitch
 //! and heave ([`flow_solver::quasi_steady`]); the beam's over the angle of its relative wind,
-//! atan(heave_rate / speed) ([`flow_solver::quasi_steady::section`]).
+//! atan(heave_rate / speed) ([`flow_solver::quasi_steady::section`]). Beyond its grid a map
+//! holds its edge values; the log says so once per input (`map_range`).
 
 use std::path::{Path, PathBuf};
 
@@ -14,10 +15,23 @@ use fmi2::{Logger, SlaveError};
 use serde::{Deserialize, Serialize};
 
 use crate::parameters::FlowParameters;
+use map_range::RangeWarnings;
 
-/// A running quasi-steady model, of the configuration's kind of map.
+mod map_range;
+
+/// A running quasi-steady model: the configuration's kind of map, and which inputs beyond
+/// it the log has already named.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum QuasiSteadyModel {
+pub struct QuasiSteadyModel {
+    /// The map's model.
+    pub map: MapModel,
+    /// The variables warned about for lying beyond the map.
+    warnings: RangeWarnings,
+}
+
+/// The quasi-steady model of one kind of map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum MapModel {
     /// The car: wing angle x pitch x heave.
     Car(QuasiSteady),
     /// The beam: a section's Cy and Cx over the angle of its relative wind.
@@ -25,19 +39,31 @@ pub enum QuasiSteadyModel {
 }
 
 impl QuasiSteadyModel {
-    /// A communication step of `step` s from inputs `k`.
-    pub fn advance(&mut self, k: &Kinematics, step: f64) {
-        match self {
-            QuasiSteadyModel::Car(model) => model.advance(k, step),
-            QuasiSteadyModel::Section(model) => model.advance(k, step),
+    /// The model of `map`, with the initial inputs `k` checked against its range.
+    fn new(map: MapModel, k: &Kinematics, log: &Logger) -> Self {
+        let mut model = Self {
+            map,
+            warnings: RangeWarnings::default(),
+        };
+        model.warnings.check(&model.map, k, log);
+        model
+    }
+
+    /// A communication step of `step` s from inputs `k`; an input beyond the map is warned
+    /// about through `log` the first time.
+    pub fn advance(&mut self, k: &Kinematics, step: f64, log: &Logger) {
+        self.warnings.check(&self.map, k, log);
+        match &mut self.map {
+            MapModel::Car(model) => model.advance(k, step),
+            MapModel::Section(model) => model.advance(k, step),
         }
     }
 
     /// The loads of the last step (N, N m).
     pub fn loads(&self) -> PartLoads {
-        match self {
-            QuasiSteadyModel::Car(model) => model.loads(),
-            QuasiSteadyModel::Section(model) => model.loads(),
+        match &self.map {
+            MapModel::Car(model) => model.loads(),
+            MapModel::Section(model) => model.loads(),
         }
     }
 }
@@ -102,12 +128,8 @@ pub fn initialize(
             } else {
                 params.span
             };
-            Ok(QuasiSteadyModel::Section(SectionQuasiSteady::new(
-                map,
-                params.density,
-                span,
-                inputs,
-            )))
+            let model = SectionQuasiSteady::new(map, params.density, span, inputs);
+            Ok(QuasiSteadyModel::new(MapModel::Section(model), inputs, log))
         }
         Configuration::Car => {
             let map = CoefficientMap::load(&file).map_err(|e| SlaveError::new(e.to_string()))?;
@@ -131,12 +153,8 @@ pub fn initialize(
                 _ if params.span == 0.0 => default_span()?,
                 _ => params.span,
             };
-            Ok(QuasiSteadyModel::Car(QuasiSteady::new(
-                map,
-                params.density,
-                span,
-                inputs,
-            )))
+            let model = QuasiSteady::new(map, params.density, span, inputs);
+            Ok(QuasiSteadyModel::new(MapModel::Car(model), inputs, log))
         }
     }
 }
