@@ -19,7 +19,10 @@ pub use instance::{FmuError, Instance, StepResult};
 pub use messages::Messages;
 
 /// The FMI platform folder this build loads binaries from.
-pub const PLATFORM: &str = "linux64";
+pub const PLATFORM: &str = if cfg!(windows) { "win64" } else { "linux64" };
+
+/// The file extension of this platform's shared libraries (FMI 2.0, 2.3).
+pub const LIBRARY_EXTENSION: &str = if cfg!(windows) { "dll" } else { "so" };
 
 /// Why an FMU cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -95,7 +98,9 @@ impl Fmu {
         let (description, warnings) = description::read(path, dir.path())?;
         let identifier = description::model_identifier(&description);
         let binaries = dir.path().join("binaries");
-        let library_path = binaries.join(PLATFORM).join(format!("{identifier}.so"));
+        let library_path = binaries
+            .join(PLATFORM)
+            .join(format!("{identifier}.{LIBRARY_EXTENSION}"));
         if !library_path.is_file() {
             let mut platforms: Vec<String> = std::fs::read_dir(&binaries)
                 .map(|entries| {
@@ -109,7 +114,7 @@ impl Fmu {
             return Err(ImportError::Platform {
                 path: path.to_path_buf(),
                 message: format!(
-                    "binaries/{PLATFORM}/{identifier}.so is missing (binaries for: {})",
+                    "binaries/{PLATFORM}/{identifier}.{LIBRARY_EXTENSION} is missing (binaries for: {})",
                     if platforms.is_empty() {
                         "none".into()
                     } else {
@@ -152,7 +157,7 @@ impl Fmu {
 
     /// The `resources/` directory as a file URI, percent-encoded.
     pub fn resource_uri(&self) -> String {
-        file_uri(&self.dir.path().join("resources"))
+        fmi2::uri::path_to_file_uri(&self.dir.path().join("resources"))
     }
 
     /// The CoSimulation `modelIdentifier`.
@@ -161,26 +166,12 @@ impl Fmu {
     }
 }
 
-/// `file:///...` for an absolute path, escaping everything but unreserved characters and `/`.
-fn file_uri(path: &Path) -> String {
-    use std::os::unix::ffi::OsStrExt;
-    let mut uri = String::from("file://");
-    for &byte in path.as_os_str().as_bytes() {
-        if byte.is_ascii_alphanumeric() || b"-._~/".contains(&byte) {
-            uri.push(byte as char);
-        } else {
-            uri.push_str(&format!("%{byte:02X}"));
-        }
-    }
-    uri
-}
-
 #[cfg(test)]
 mod tests {
     #[test]
     fn file_uris_are_percent_encoded_and_round_trip() {
         let path = std::path::Path::new("/tmp/a dir/ré#sources");
-        let uri = super::file_uri(path);
+        let uri = fmi2::uri::path_to_file_uri(path);
         assert_eq!(uri, "file:///tmp/a%20dir/r%C3%A9%23sources");
         assert_eq!(fmi2::uri::file_uri_to_path(&uri).unwrap(), path);
     }

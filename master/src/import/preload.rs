@@ -24,13 +24,19 @@ pub fn load_global(path: &Path) -> Result<(), ImportError> {
     }
     // SAFETY: loading a library the user (or a foreign FMU's generator) named; it stays
     // loaded for the life of the process.
+    #[cfg(unix)]
     let library = unsafe {
         libloading::os::unix::Library::open(
             Some(path),
             libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL,
         )
-    }
-    .map_err(|e| ImportError::Io {
+    };
+    // Windows has no global symbol namespace: a loaded DLL is found by name by the DLLs
+    // loaded after it, which is all a preload can do there.
+    // SAFETY: as above.
+    #[cfg(not(unix))]
+    let library = unsafe { libloading::Library::new(path) };
+    let library = library.map_err(|e| ImportError::Io {
         path: path.to_path_buf(),
         message: format!("cannot preload: {e}"),
     })?;

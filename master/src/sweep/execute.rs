@@ -315,8 +315,9 @@ fn stopped_by_signal(status: ExitStatus, stop: &AtomicBool) -> bool {
         matches!(status.signal(), Some(1 | 2 | 15))
             || matches!(status.code(), Some(129 | 130 | 143))
     };
+    // A signalled Windows process ends with an ordinary code.
     #[cfg(not(unix))]
-    let signalled = false;
+    let signalled = matches!(status.code(), Some(129 | 130 | 143));
     let deadline = Instant::now() + SIGNAL_GRACE;
     while signalled && !stop.load(Ordering::SeqCst) && Instant::now() < deadline {
         std::thread::sleep(Duration::from_millis(5));
