@@ -110,6 +110,26 @@ pub fn fault_injector_fmu() -> PathBuf {
     )
 }
 
+/// `cosim` built for `platform` by `cargo xtask test` (cargo-zigbuild, release):
+/// `target/<rust target>/release/cosim[.exe]`, checked against the master's and the glue's
+/// sources.
+pub fn cosim_for(platform: crate::platform::Platform) -> PathBuf {
+    let root = workspace_root();
+    let artifact = target_dir()
+        .join(platform.rust_target)
+        .join("release")
+        .join(format!("cosim{}", platform.executable_suffix));
+    require_fresh(&artifact, &[root.join("master/src"), root.join("fmi2/src")])
+}
+
+/// The Wine stand-in for `bcryptprimitives.dll` that `cargo xtask test` builds with zig
+/// (`xtask/src/package/wine.rs` says why).
+pub fn wine_shim() -> PathBuf {
+    let root = workspace_root();
+    let artifact = target_dir().join("wine").join("bcryptprimitives.dll");
+    require_fresh(&artifact, &[root.join("tests/wine/bcryptprimitives.c")])
+}
+
 /// The venv's python, created by `cargo xtask test` from `scripts/requirements.txt`; the
 /// venv's stamp must hold exactly the current requirements.
 pub fn venv_python() -> PathBuf {

@@ -1,5 +1,6 @@
 //! Support for the end-to-end tests: where the built artifacts are, a minimal FMI 2.0 host
-//! that loads a packaged FMU through its C ABI, and analytic references.
+//! that loads a packaged FMU through its C ABI, analytic references, and the platform checks
+//! of the FMUs' binaries.
 //!
 //! The artifacts come from `cargo xtask test` (the README's test command), which packages
 //! the FMUs and creates the Python venv before running `cargo test`. A test that finds one
@@ -9,4 +10,5 @@ pub mod analytic;
 pub mod artifacts;
 pub mod fmu;
 pub mod host;
+pub mod platform;
 pub mod python;

@@ -24,6 +24,8 @@ fn the_oscillator_archive_has_the_standard_layout() {
             "binaries/",
             "binaries/linux64/",
             "binaries/linux64/Oscillator.so",
+            "binaries/win64/",
+            "binaries/win64/Oscillator.dll",
             "documentation/",
             "documentation/index.html",
             "modelDescription.xml",

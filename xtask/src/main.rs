@@ -1,6 +1,8 @@
 //! `cargo xtask <command>`: the project's build and check entry points.
 //!
-//! - `fmus`: build the FMU crates in release and package `target/fmu/<id>.fmu`;
+//! - `fmus [--platforms linux64,win64]`: build the FMU crates in release for each platform
+//!   (cargo-zigbuild: linux64 against glibc 2.17, win64) and package `target/fmu/<id>.fmu`
+//!   with every platform's binary; also `cosim` for each platform;
 //! - `test-fmus`: the same for the test-only FMUs, into `target/fmu-test/`;
 //! - `model-descriptions`: rewrite `modelDescriptions/*.xml` from the code;
 //! - `venv`: create `target/venv` with the pinned Python packages of `scripts/requirements.txt`;
@@ -106,8 +108,8 @@ fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
     match args.first().map(String::as_str) {
-        Some("fmus") => package::build_and_package(&root, PRODUCT_FMUS, "fmu").map(|_| ()),
-        Some("test-fmus") => package::build_and_package(&root, TEST_FMUS, "fmu-test").map(|_| ()),
+        Some("fmus") => fmus(&root, PRODUCT_FMUS, "fmu", &args[1..]),
+        Some("test-fmus") => fmus(&root, TEST_FMUS, "fmu-test", &args[1..]),
         Some("model-descriptions") => model_descriptions(&root),
         Some("venv") => python::ensure_venv(&root).map(|_| ()),
         Some("foreign-fmus") => foreign_fmus(&root),
@@ -157,6 +159,27 @@ pub fn run(dir: &Path, program: &str, args: &[&str], envs: &[(&str, &str)]) -> R
         bail!("`{line}` failed ({status})");
     }
     Ok(())
+}
+
+/// `cargo xtask fmus|test-fmus [--platforms linux64,win64]`: builds and packages `fmus`
+/// for the platforms named (all by default), and `cosim` for each of them.
+fn fmus(root: &Path, fmus: &[FmuCrate], out_dir: &str, args: &[String]) -> Result<()> {
+    let (targets, rest) = package::parse_platforms(args)?;
+    if let Some(extra) = rest.first() {
+        bail!("unknown argument \"{extra}\" (usage: cargo xtask fmus [--platforms linux64,win64])");
+    }
+    package::build_and_package_for(root, fmus, out_dir, &targets)?;
+    for target in targets {
+        let cosim = build_cosim(root, target)?;
+        println!("built {}", cosim.display());
+    }
+    Ok(())
+}
+
+/// Builds `cosim` in release for `target`; returns the executable.
+pub fn build_cosim(root: &Path, target: &package::Target) -> Result<PathBuf> {
+    package::targets::build(root, target, &["master"], &["cosim"])?;
+    Ok(target.executable(&package::target_dir(root), "cosim"))
 }
 
 /// Builds and packages the product FMUs and the `cosim` master (release) for a study; returns
@@ -305,6 +328,12 @@ fn foreign_fmus(root: &Path) -> Result<()> {
 fn test(root: &Path, extra: &[String]) -> Result<()> {
     package::build_and_package(root, PRODUCT_FMUS, "fmu")?;
     package::build_and_package(root, TEST_FMUS, "fmu-test")?;
+    // The platform tests run `cosim` for each platform (Windows under Wine, with its
+    // stand-in for a DLL Wine lacks) on the FMUs' binaries.
+    for target in package::TARGETS {
+        build_cosim(root, target)?;
+    }
+    package::wine::build_shim(root)?;
     python::ensure_venv(root)?;
     foreign_fmus(root)?;
     let mut args = vec!["test", "--workspace"];

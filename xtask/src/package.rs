@@ -1,48 +1,80 @@
 //! Building the FMU crates and packaging each into a deterministic `.fmu` zip:
-//! `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`, `resources/...`,
+//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<so|dll>` for each
+//! platform built ([`targets`]: linux64 against the glibc floor, win64), `resources/...`,
 //! `documentation/index.html`. Entries are sorted, timestamps fixed at 1980-01-01 and
-//! permissions fixed, so the same build gives byte-identical archives.
+//! permissions fixed, so the same build gives byte-identical archives. Each binary is
+//! checked before it is packed: no glibc above the floor for linux64, every FMI function
+//! exported for win64.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use e2e::platform::{LINUX64, WIN64, check_fmi_exports, check_glibc_floor};
 use zip::write::SimpleFileOptions;
 
-use crate::{FmuCrate, cargo, run};
+use crate::FmuCrate;
 
 mod documentation;
+pub mod targets;
+pub mod wine;
 
-/// The FMI platform folder for this machine.
-const PLATFORM: &str = "linux64";
+pub use targets::{TARGETS, Target, parse_platforms};
 
-/// Builds the crates in release and writes `target/<out_dir>/<id>.fmu` for each.
-/// Returns the archive paths.
-pub fn build_and_package(root: &Path, fmus: &[FmuCrate], out_dir: &str) -> Result<Vec<PathBuf>> {
-    if !cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-        bail!("packaging supports the linux64 platform only");
-    }
-    let mut args = vec!["build", "--release", "--quiet"];
-    for fmu in fmus {
-        args.extend(["-p", fmu.package]);
-    }
-    run(root, &cargo(), &args, &[])?;
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+/// The target directory (`CARGO_TARGET_DIR`, else `target/`).
+pub fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
+        .unwrap_or_else(|| root.join("target"))
+}
+
+/// Builds the crates in release for every target and writes `target/<out_dir>/<id>.fmu` for
+/// each. Returns the archive paths.
+pub fn build_and_package(root: &Path, fmus: &[FmuCrate], out_dir: &str) -> Result<Vec<PathBuf>> {
+    build_and_package_for(root, fmus, out_dir, &TARGETS)
+}
+
+/// [`build_and_package`] for the `targets` given.
+pub fn build_and_package_for(
+    root: &Path,
+    fmus: &[FmuCrate],
+    out_dir: &str,
+    targets: &[&Target],
+) -> Result<Vec<PathBuf>> {
+    if !cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+        bail!("the FMUs are cross-built from linux64 only");
+    }
+    let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
+    for target in targets {
+        targets::build(root, target, &packages, &[])?;
+    }
+    let target_dir = target_dir(root);
     let out = target_dir.join(out_dir);
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut written = Vec::new();
     for fmu in fmus {
-        let library = target_dir
-            .join("release")
-            .join(format!("lib{}.so", fmu.package.replace('-', "_")));
+        let libraries: Vec<(&Target, PathBuf)> = targets
+            .iter()
+            .map(|t| (*t, t.library(&target_dir, fmu.package)))
+            .collect();
         let archive = out.join(format!("{}.fmu", fmu.model_identifier));
-        package(root, fmu, &library, &archive)?;
+        package(root, fmu, &libraries, &archive)?;
         println!("packaged {}", archive.display());
         written.push(archive);
     }
     Ok(written)
+}
+
+/// Fails, naming the file, unless `binary` would load on `target`'s platform.
+fn check_binary(target: &Target, path: &Path, binary: &[u8]) -> Result<()> {
+    let checked = if target.platform == LINUX64 {
+        check_glibc_floor(binary)
+    } else if target.platform == WIN64 {
+        check_fmi_exports(binary)
+    } else {
+        Ok(())
+    };
+    checked.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
 /// One file of the archive: its name inside the zip and its bytes.
@@ -52,7 +84,12 @@ struct Entry {
     executable: bool,
 }
 
-fn package(root: &Path, fmu: &FmuCrate, library: &Path, archive: &Path) -> Result<()> {
+fn package(
+    root: &Path,
+    fmu: &FmuCrate,
+    libraries: &[(&Target, PathBuf)],
+    archive: &Path,
+) -> Result<()> {
     let xml_path = root.join(fmu.model_description);
     let xml = std::fs::read_to_string(&xml_path)
         .with_context(|| format!("cannot read {}", xml_path.display()))?;
@@ -70,8 +107,6 @@ fn package(root: &Path, fmu: &FmuCrate, library: &Path, archive: &Path) -> Resul
             fmu.model_identifier
         );
     }
-    let binary =
-        std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
     let mut entries = vec![
         Entry {
             name: "modelDescription.xml".into(),
@@ -79,16 +114,24 @@ fn package(root: &Path, fmu: &FmuCrate, library: &Path, archive: &Path) -> Resul
             executable: false,
         },
         Entry {
-            name: format!("binaries/{PLATFORM}/{identifier}.so"),
-            bytes: binary,
-            executable: true,
-        },
-        Entry {
             name: "documentation/index.html".into(),
             bytes: documentation::index_html(&description).into_bytes(),
             executable: false,
         },
     ];
+    for (target, library) in libraries {
+        let binary =
+            std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
+        check_binary(target, library, &binary)?;
+        entries.push(Entry {
+            name: format!(
+                "binaries/{}/{identifier}.{}",
+                target.platform.folder, target.platform.extension
+            ),
+            bytes: binary,
+            executable: true,
+        });
+    }
     let crate_dir = xml_path
         .parent()
         .filter(|_| fmu.model_description.starts_with("tests/"))
@@ -178,7 +221,7 @@ mod tests {
         Entry {
             name: name.into(),
             bytes: bytes.to_vec(),
-            executable: name.ends_with(".so"),
+            executable: name.ends_with(".so") || name.ends_with(".dll"),
         }
     }
 
