@@ -77,6 +77,26 @@ fn check_binary(target: &Target, path: &Path, binary: &[u8]) -> Result<()> {
     checked.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
+/// Sets a PE file's link time (the COFF header's `TimeDateStamp`) to 0, the one part of the
+/// win64 DLL that changes from link to link, so the same sources give the same archive.
+/// Windows reads the field only for bound imports, which these DLLs do not have.
+fn clear_pe_timestamp(binary: &mut [u8]) -> Result<(), String> {
+    let offset = binary
+        .get(0x3c..0x40)
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+        .ok_or("too short for a PE file")?;
+    if binary.get(offset..offset + 4) != Some(b"PE\0\0") {
+        return Err("no PE signature".into());
+    }
+    // The signature, then Machine (2 bytes) and NumberOfSections (2), then TimeDateStamp.
+    let stamp = offset + 8;
+    binary
+        .get_mut(stamp..stamp + 4)
+        .ok_or("too short for a COFF header")?
+        .fill(0);
+    Ok(())
+}
+
 /// One file of the archive: its name inside the zip and its bytes.
 struct Entry {
     name: String,
@@ -120,9 +140,13 @@ fn package(
         },
     ];
     for (target, library) in libraries {
-        let binary =
+        let mut binary =
             std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
         check_binary(target, library, &binary)?;
+        if target.platform == WIN64 {
+            clear_pe_timestamp(&mut binary)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", library.display()))?;
+        }
         entries.push(Entry {
             name: format!(
                 "binaries/{}/{identifier}.{}",
@@ -223,6 +247,24 @@ mod tests {
             bytes: bytes.to_vec(),
             executable: name.ends_with(".so") || name.ends_with(".dll"),
         }
+    }
+
+    #[test]
+    fn a_pe_files_link_time_is_cleared_and_nothing_else() {
+        let mut pe = vec![0u8; 0x100];
+        pe[0x3c] = 0x80;
+        pe[0x80..0x84].copy_from_slice(b"PE\0\0");
+        pe[0x84..0x88].copy_from_slice(&[0x64, 0x86, 6, 0]);
+        pe[0x88..0x8c].copy_from_slice(&[0x90, 0xad, 0x29, 0x6b]);
+        pe[0x8c] = 0xaa;
+        let mut cleared = pe.clone();
+        clear_pe_timestamp(&mut cleared).unwrap();
+        assert_eq!(&cleared[0x88..0x8c], &[0, 0, 0, 0]);
+        cleared[0x88..0x8c].copy_from_slice(&pe[0x88..0x8c]);
+        assert_eq!(cleared, pe);
+        assert!(clear_pe_timestamp(&mut [0u8; 0x40]).is_err());
+        let mut elf = b"\x7fELF".repeat(64);
+        assert!(clear_pe_timestamp(&mut elf).is_err());
     }
 
     #[test]
