@@ -166,7 +166,8 @@ fn no_co_simulation_element_and_no_binary_for_this_platform() {
     repack(
         &oscillator_fmu(),
         &windows,
-        |n, b| Some((n.replace("linux64", "win64").replace(".so", ".dll"), b)),
+        // Only the win64 binary stays.
+        |n, b| (!n.contains("linux64")).then(|| (n.to_owned(), b)),
         &[],
     );
     let text = check_fails(dir.path(), &windows);
