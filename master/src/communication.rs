@@ -39,6 +39,30 @@ pub struct CommunicationPoints {
     next: u64,
 }
 
+impl CommunicationPoints {
+    /// Whether every step is the nominal one to within `relative` of it, that is, the run
+    /// is a whole number of steps. Checked on the first and the last step, in constant time
+    /// however long the run: the steps between are `start + (n + 1) step - (start + n step)`,
+    /// the nominal step up to the rounding of the times.
+    pub fn whole_steps(&self, relative: f64) -> bool {
+        let near = |h: f64| (h - self.step).abs() <= relative * self.step;
+        let mut ends = self.clone();
+        let first = ends.next();
+        let last = if self.whole == 0 && !self.extra {
+            None
+        } else {
+            let index = if self.extra {
+                self.whole
+            } else {
+                self.whole - 1
+            };
+            ends.next = index;
+            ends.next()
+        };
+        first.is_some_and(|(_, h)| near(h)) && last.is_some_and(|(_, h)| near(h))
+    }
+}
+
 impl Iterator for CommunicationPoints {
     type Item = (f64, f64);
 
@@ -76,6 +100,35 @@ mod tests {
         assert_eq!(points.len(), 11);
         let (t, h) = points[10];
         assert!((h - 0.05).abs() < 1e-12 && t + h == 1.05, "{t} {h}");
+    }
+
+    #[test]
+    fn whole_steps_are_told_apart_from_a_shorter_last_one_in_constant_time() {
+        assert!(communication_points(0.0, 1.0, 0.1).whole_steps(1e-9));
+        assert!(!communication_points(0.0, 1.05, 0.1).whole_steps(1e-9));
+        assert!(communication_points(0.0, 0.1, 0.1).whole_steps(1e-9));
+        assert!(communication_points(2.5, 7.5, 0.5).whole_steps(1e-9));
+        // 8e8 steps: answered without walking them.
+        let began = std::time::Instant::now();
+        assert!(communication_points(0.0, 4e8, 0.5).whole_steps(1e-9));
+        assert!(!communication_points(0.0, 4e8 + 0.25, 0.5).whole_steps(1e-9));
+        assert!(began.elapsed() < std::time::Duration::from_millis(100));
+        // The same answer as walking every step, on runs short enough to walk.
+        for (stop, step) in [
+            (1.0, 0.3),
+            (10.0, 0.001),
+            (3.0, 1.0),
+            (0.7, 0.1),
+            (1.0, 1.0 / 3.0),
+        ] {
+            let walked =
+                communication_points(0.0, stop, step).all(|(_, h)| (h - step).abs() <= 1e-9 * step);
+            assert_eq!(
+                communication_points(0.0, stop, step).whole_steps(1e-9),
+                walked,
+                "{stop} / {step}"
+            );
+        }
     }
 
     #[test]

@@ -140,9 +140,13 @@ fn unpack_under(
     let mut remaining = limits.max_bytes;
     for (index, entry) in entries.into_iter().enumerate() {
         let target = dir.path().join(&entry.relative);
+        // Named by the FMU and the entry: the unpack directory is gone once this returns.
         let io = |e: std::io::Error| ImportError::Io {
-            path: target.clone(),
-            message: e.to_string(),
+            path: fmu.to_path_buf(),
+            message: format!(
+                "entry \"{}\": cannot write it: {e}",
+                entry.relative.display()
+            ),
         };
         if let Some(parent) = target.parent().filter(|p| !p.is_dir()) {
             if let Some(file) = first_file_on(dir.path(), parent) {

@@ -284,8 +284,8 @@ fn timing(
 /// `canBeInstantiatedOnlyOncePerProcess`.
 fn check_capabilities(instances: &[InstanceSpec], timing: &Timing) -> Result<(), String> {
     let step = timing.step;
-    let whole_steps = communication_points(timing.start_time, timing.stop_time, step)
-        .all(|(_, h)| (h - step).abs() <= 1e-9 * step);
+    let whole_steps =
+        communication_points(timing.start_time, timing.stop_time, step).whole_steps(1e-9);
     for instance in instances {
         let cs = instance.fmu.description.co_simulation.as_ref();
         if !whole_steps && !cs.is_some_and(|cs| cs.can_handle_variable_communication_step_size) {

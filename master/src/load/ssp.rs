@@ -165,6 +165,8 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
     let ssd: Ssd =
         quick_xml::de::from_str(&text).map_err(|e| format!("SystemStructure.ssd: {e}"))?;
     let quote = |text: &str| toml::Value::String(text.to_owned()).to_string();
+    // TOML's own spelling (`nan`, `inf`, `1.0`), which Rust's `{:?}` does not always give.
+    let float = |value: f64| toml::Value::Float(value).to_string();
     let mut out = String::new();
     let experiment = ssd.experiment.as_ref();
     let settings = experiment
@@ -172,14 +174,14 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
         .and_then(|a| a.annotations.iter().find(|a| a.kind == SETTINGS_ANNOTATION))
         .and_then(|a| a.settings.as_ref());
     if let Some(start) = experiment.and_then(|e| e.start_time) {
-        out += &format!("start_time = {start:?}\n");
+        out += &format!("start_time = {}\n", float(start));
     }
     if let Some(stop) = experiment.and_then(|e| e.stop_time) {
-        out += &format!("stop_time = {stop:?}\n");
+        out += &format!("stop_time = {}\n", float(stop));
     }
     if let Some(settings) = settings {
         if let Some(step) = settings.step {
-            out += &format!("step = {step:?}\n");
+            out += &format!("step = {}\n", float(step));
         }
         if let Some(algorithm) = &settings.algorithm {
             out += &format!("algorithm = {}\n", quote(algorithm));
@@ -216,7 +218,7 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
                 let value = if let Some(v) = &p.real {
                     v.value
                         .parse::<f64>()
-                        .map(|f| format!("{f:?}"))
+                        .map(float)
                         .map_err(|_| format!("parameter {}: {} is not a number", p.name, v.value))?
                 } else if let Some(v) = &p.integer {
                     v.value
@@ -248,11 +250,19 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
                         p.name, component.name
                     ));
                 };
-                parameters.push(format!("{} = {value}", quote(&p.name)));
+                // A later binding of the same parameter replaces the earlier one (SSP 1.0
+                // applies bindings in order).
+                let key = quote(&p.name);
+                parameters.retain(|(name, _): &(String, String)| *name != key);
+                parameters.push((key, value));
             }
         }
         if !parameters.is_empty() {
-            out += &format!("parameters = {{ {} }}\n", parameters.join(", "));
+            let pairs: Vec<String> = parameters
+                .iter()
+                .map(|(name, value)| format!("{name} = {value}"))
+                .collect();
+            out += &format!("parameters = {{ {} }}\n", pairs.join(", "));
         }
     }
     for c in ssd.system.connections.iter().flat_map(|c| &c.connections) {
@@ -263,9 +273,9 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
         );
         if let Some(t) = &c.transformation {
             out += &format!(
-                "gain = {:?}\noffset = {:?}\n",
-                t.factor.unwrap_or(1.0),
-                t.offset.unwrap_or(0.0)
+                "gain = {}\noffset = {}\n",
+                float(t.factor.unwrap_or(1.0)),
+                float(t.offset.unwrap_or(0.0))
             );
         }
     }

@@ -65,10 +65,21 @@ impl InputSignal {
             values[after],
         );
         if t1 == t0 {
-            v1
-        } else {
-            v0 + (v1 - v0) * (time - t0) / (t1 - t0)
+            return v1;
         }
+        let (low, high) = (v0.min(v1), v0.max(v1));
+        let linear = v0 + (v1 - v0) * (time - t0) / (t1 - t0);
+        if linear.is_finite() {
+            return linear.clamp(low, high);
+        }
+        // Rows far apart in value or time overflow the form above; this one cannot.
+        let span = t1 - t0;
+        let fraction = if span.is_finite() {
+            (time - t0) / span
+        } else {
+            (time / 2.0 - t0 / 2.0) / (t1 / 2.0 - t0 / 2.0)
+        };
+        (v0 * (1.0 - fraction) + v1 * fraction).clamp(low, high)
     }
 }
 
@@ -126,5 +137,22 @@ mod tests {
         assert_eq!(s.value_at(1.0), 2.0);
         assert_eq!(s.value_at(1.99), 2.0);
         assert_eq!(s.value_at(5.0), 4.0);
+    }
+
+    #[test]
+    fn rows_far_apart_interpolate_without_overflowing() {
+        let s = signal(BaseType::Real, &[0.0, 1.0], &[-f64::MAX, f64::MAX]);
+        for t in [0.0, 0.25, 0.5, 0.99] {
+            let v = s.value_at(t);
+            assert!(v.is_finite(), "{t}: {v}");
+        }
+        assert_eq!(s.value_at(0.5), 0.0);
+        let wide = signal(BaseType::Real, &[-f64::MAX, f64::MAX], &[1.0, 3.0]);
+        assert_eq!(wide.value_at(0.0), 2.0);
+        let close = signal(BaseType::Real, &[0.0, 5e-324], &[1.0, 2.0]);
+        assert!(close.value_at(0.0).is_finite());
+        // Ordinary rows keep the form FMPy uses, to the last bit.
+        let plain = signal(BaseType::Real, &[0.0, 3.0], &[1.0, 2.0]);
+        assert_eq!(plain.value_at(1.0), 1.0 + (2.0 - 1.0) * 1.0 / 3.0);
     }
 }
