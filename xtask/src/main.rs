@@ -18,6 +18,8 @@
 //! - `demo`: the FMUs in FMPy and small `cosim` runs (see README);
 //! - `test`: everything the tests need, then the whole test suite (the README's test command);
 //! - `lint`: `cargo fmt --check` and `cargo clippy -D warnings`;
+//! - `fuzz [--seconds N] [--seed S]`: the fuzz and property suite in release, N seconds per
+//!   target, then its kept regressions (see [`fuzz_suite`]);
 //! - `bench master [--steps N]`: the master's overhead next to direct C-ABI calls and FMPy;
 //! - `bench flow [--steps N]`: lattice updates per second of the flow solver, 1 and 2 threads,
 //!   next to the memory-bandwidth limit measured in the same run;
@@ -40,6 +42,7 @@ mod beam_response;
 mod bench_sweep;
 mod braking;
 mod coupling_study;
+mod fuzz_suite;
 mod package;
 mod python;
 mod results;
@@ -119,6 +122,7 @@ fn main() -> Result<()> {
         Some("demo") => demo(&root),
         Some("test") => test(&root, &args[1..]),
         Some("lint") => lint(&root),
+        Some("fuzz") => fuzz_suite::fuzz(&root, &args[1..]),
         Some("bench") => bench(&root, &args[1..]),
         Some("validate-flow") => flow_example(&root, "validate_flow", &args[1..]),
         Some("flow-grid") => flow_example(&root, "flow_grid", &args[1..]),
@@ -126,7 +130,7 @@ fn main() -> Result<()> {
         Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <braking|beam|beam-response|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-braking|flow-map>{}",
+                "usage: cargo xtask <braking|beam|beam-response|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|fuzz|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()
