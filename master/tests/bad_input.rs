@@ -374,7 +374,18 @@ fn user_errors_in_system_files_are_one_clear_line() {
             TWO.replace("step = 0.1", "step = -0.1"),
             "step = -0.1 s must be > 0",
         ),
-        (TWO.replace("stop_time = 1.0", ""), "stop_time is missing"),
+        (
+            TWO.replace("step = 0.1", "step = 1e-300"),
+            "makes 1.000e300 communication steps from 0 to 1 s, more than the limit of 1e9",
+        ),
+        (
+            TWO.replace(
+                "stop_time = 1.0",
+                "start_time = 1e9\nstop_time = 1000000001.0",
+            )
+            .replace("step = 0.1", "step = 1e-7"),
+            "step = 0.0000001 s is too small for times up to 1000000001 s",
+        ),
         (
             TWO.replace("step = 0.1", "step = 0.1\nalgorithm = \"magic\""),
             "unknown algorithm \"magic\"",
@@ -427,7 +438,7 @@ fn bad_input_signal_files_are_one_clear_line() {
     std::fs::write(&csv, "time,a.force\n0,1\n1,oops\n").unwrap();
     let bad_cell = system_error(&format!("{TWO}[[input]]\nfile = \"{}\"\n", csv.display()));
     assert!(
-        bad_cell.contains("line 3: every cell must be a number"),
+        bad_cell.contains("line 3, column a.force: \"oops\" is not a number"),
         "{bad_cell}"
     );
 }
