@@ -136,7 +136,13 @@ impl Pool {
         let mut fmus = Vec::new();
         let mut oscillator = None;
         for &identifier in PRODUCT_FMUS {
-            let entries = read_zip(&product_fmu(identifier))?;
+            // Other platforms' binaries only slow down every load.
+            let entries: Entries = read_zip(&product_fmu(identifier))?
+                .into_iter()
+                .filter(|(name, _)| {
+                    !name.starts_with("binaries/") || name.starts_with("binaries/linux64/")
+                })
+                .collect();
             let xml = String::from_utf8_lossy(entry(&entries, "modelDescription.xml", identifier)?)
                 .into_owned();
             let file = format!("{identifier}.fmu");

@@ -17,9 +17,10 @@ fn regressions(target: &str) -> PathBuf {
         .join(target)
 }
 
-/// An archive with a file `./a` and then a directory entry `a/`: the unpacker's error
-/// named the path in its temporary directory ("…/cosim-fmu-XXXX/a: File exists"), not the
-/// FMU.
+/// `file-then-directory-of-one-name.zip`: a file `./a`, then a directory entry `a/`, whose
+/// error named the path in the temporary directory ("…/cosim-fmu-XXXX/a: File exists"),
+/// not the FMU. `name-component-too-long.zip`: a 300-byte path component, whose "File name
+/// too long" error names the temporary path too.
 #[test]
 fn archive() {
     replay::<Archive>("archive", target_tmp(), &regressions("archive"));
@@ -32,15 +33,18 @@ fn signals() {
     replay::<Signals>("signals", target_tmp(), &regressions("signals"));
 }
 
-/// An SSD binding one parameter twice: the translation wrote a TOML table with a duplicate
-/// key, and the error spoke of TOML, which the user never wrote.
+/// `parameter-bound-twice.ssd` binds one parameter twice, and `nan-parameter.ssd` gives a
+/// parameter the value NaN: both translated to text that is not TOML (a duplicate key, the
+/// float `NaN`), and the error spoke of TOML, which the user never wrote.
 #[test]
 fn ssp() {
     replay::<Ssp>("ssp", target_tmp(), &regressions("ssp"));
 }
 
-/// stop_time = 1e300 s with step = 1e9 s: loading walked every communication point to
-/// check for a shorter last step, and never finished.
+/// `run-of-2e291-exact-steps.toml` (stop_time = 1e300 s, step = 1e9 s): loading walked
+/// every communication point to check for a shorter last step, and never finished.
+/// `8e8-exact-steps-under-the-step-limit.toml` (4e8 s in steps of 0.5 s): within the step
+/// limit, the same walk takes 30 s in a debug build.
 #[test]
 fn system_toml() {
     replay::<SystemToml>("system_toml", target_tmp(), &regressions("system_toml"));

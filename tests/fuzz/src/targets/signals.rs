@@ -3,13 +3,13 @@
 //! (`InputSignal::value_at`).
 //!
 //! Properties: no panic; a refused file gets an error naming it; a signal read from finite
-//! numbers has a finite value at every finite time; Integer and Boolean signals take only
-//! values of their rows.
+//! numbers has a finite value at every finite time; a signal that is not a continuous Real
+//! takes only values of its rows.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use fmi2::model_description::BaseType;
+use fmi2::model_description::{BaseType, Variability};
 use master::load::signals;
 use master::system::VariableRef;
 
@@ -17,23 +17,24 @@ use crate::harness::{Target, Verdict};
 use crate::rng::Rng;
 use crate::values;
 
-/// The inputs a column may name, with their base types.
-const INPUTS: &[(&str, BaseType)] = &[
-    ("beam.force", BaseType::Real),
-    ("car.aero_Fx", BaseType::Real),
-    ("car.aero_Fz", BaseType::Real),
-    ("car.aero_My", BaseType::Real),
-    ("a.real", BaseType::Real),
-    ("a.int", BaseType::Integer),
-    ("a.bool", BaseType::Boolean),
-    ("a.enum", BaseType::Enumeration),
-    ("a.string", BaseType::String),
+/// The inputs a column may name, with their base types and variabilities.
+const INPUTS: &[(&str, BaseType, Variability)] = &[
+    ("beam.force", BaseType::Real, Variability::Continuous),
+    ("car.aero_Fx", BaseType::Real, Variability::Continuous),
+    ("car.aero_Fz", BaseType::Real, Variability::Continuous),
+    ("car.aero_My", BaseType::Real, Variability::Continuous),
+    ("a.real", BaseType::Real, Variability::Continuous),
+    ("a.discrete", BaseType::Real, Variability::Discrete),
+    ("a.int", BaseType::Integer, Variability::Discrete),
+    ("a.bool", BaseType::Boolean, Variability::Discrete),
+    ("a.enum", BaseType::Enumeration, Variability::Discrete),
+    ("a.string", BaseType::String, Variability::Discrete),
 ];
 
 /// Cells and separators for the CSV mutations.
 const TOKENS: &[&str] = &[
     ",", "\n", "\r\n", "\r", "\"", "\"\"", "\",\"", ";", "\t", " ", "#", "time", "\u{feff}", "nan",
-    "inf", "1e308", "-1e308", "5e-324", "a.real", "a.int",
+    "inf", "1e308", "-1e308", "5e-324", "a.real", "a.int", "true", "FALSE",
 ];
 
 /// The CSV signal reader target.
@@ -57,7 +58,7 @@ impl Target for Signals {
             );
         }
         seeds.push(
-            "time,a.real,a.int,a.bool,a.enum\n0,0,1,0,1\n1,2.5,2,1,2\n1,3,3,0,3\n2,-1,0,1,1\n"
+            "time,a.real,a.discrete,a.int,a.bool,a.enum\n0,0,0,1,false,1\n1,2.5,1,2,True,2\n1,3,2,3,0,3\n2,-1,3,0,1,1\n"
                 .into(),
         );
         let mut target = Self {
@@ -94,9 +95,12 @@ impl Target for Signals {
         let file = Path::new("input.csv");
         let path = self.work.join(file);
         std::fs::write(&path, input).map_err(|e| format!("{}: {e}", path.display()))?;
-        let kinds: HashMap<&str, BaseType> = INPUTS.iter().copied().collect();
+        let inputs: HashMap<&str, (BaseType, Variability)> = INPUTS
+            .iter()
+            .map(|&(name, kind, variability)| (name, (kind, variability)))
+            .collect();
         let mut resolve = |name: &str| -> Result<VariableRef, String> {
-            let kind = kinds
+            let (kind, variability) = inputs
                 .get(name)
                 .ok_or_else(|| format!("column {name}: no such input"))?;
             Ok(VariableRef {
@@ -104,6 +108,7 @@ impl Target for Signals {
                 path: name.to_owned(),
                 value_reference: 0,
                 kind: *kind,
+                variability: *variability,
                 unit: None,
             })
         };
@@ -134,10 +139,8 @@ impl Target for Signals {
                         signal.variable.path
                     ));
                 }
-                let held = matches!(
-                    signal.variable.kind,
-                    BaseType::Integer | BaseType::Boolean | BaseType::Enumeration
-                );
+                let held = signal.variable.kind != BaseType::Real
+                    || signal.variable.variability != Variability::Continuous;
                 if held && !row_values.contains(&value) {
                     return Err(format!(
                         "{} ({:?}) at t = {time:e} s is {value}, which no row holds",
@@ -150,11 +153,23 @@ impl Target for Signals {
     }
 }
 
-/// Every cell of the text that reads as a number, as the reader would read it.
+/// Every cell of the text that reads as a number (or a Boolean word, as 1 or 0), as the
+/// reader would read it.
 fn candidate_numbers(input: &[u8]) -> Vec<f64> {
     String::from_utf8_lossy(input)
         .split([',', '\n', '\r', '"'])
-        .filter_map(|cell| cell.trim().parse::<f64>().ok())
+        .filter_map(|cell| {
+            let cell = cell.trim();
+            cell.parse::<f64>().ok().or_else(|| {
+                if cell.eq_ignore_ascii_case("true") {
+                    Some(1.0)
+                } else if cell.eq_ignore_ascii_case("false") {
+                    Some(0.0)
+                } else {
+                    None
+                }
+            })
+        })
         .collect()
 }
 
