@@ -43,6 +43,7 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
             other => bail!("unknown option {other}\n{USAGE}"),
         }
     }
+    let start = Instant::now();
     let pool: Vec<FmuCrate> = PRODUCT_FMUS
         .iter()
         .filter(|f| fuzz::fmus::PRODUCT_FMUS.contains(&f.model_identifier))
@@ -62,7 +63,6 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
     if let Some(seed) = &seed_text {
         envs.push((SEED_ENV, seed.as_str()));
     }
-    let start = Instant::now();
     // One target at a time, so each has the machine's cores to itself.
     let outcome = run(
         root,
@@ -70,6 +70,7 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
         &[
             "test",
             "--release",
+            "--no-fail-fast",
             "-p",
             "fuzz",
             "--test",
@@ -110,5 +111,10 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
         fuzzed.first().map_or("-".into(), |s| s.seed.to_string()),
         start.elapsed().as_secs_f64()
     );
+    if outcome.is_err() {
+        println!(
+            "  a target that found a failure has no line here: its report and saved input are above"
+        );
+    }
     outcome
 }
