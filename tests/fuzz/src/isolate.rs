@@ -256,7 +256,8 @@ fn parent<T: Target>(test: &str, target_tmp: &Path, plan: &Plan, settings: Setti
 /// Prints the summary where a plain `cargo test` shows it (standard error, not the captured
 /// output), and appends it to the [`SUMMARY_ENV`] file when one is named.
 fn report(summary: &Summary) {
-    let _ = writeln!(std::io::stderr(), "{summary}");
+    // On a line of its own, also after the harness's "test name ... " of a serial run.
+    let _ = writeln!(std::io::stderr(), "\n{summary}");
     if let Some(path) = std::env::var_os(SUMMARY_ENV) {
         let line = serde_json::to_string(summary).expect("a summary is JSON");
         let appended = std::fs::OpenOptions::new()

@@ -20,8 +20,8 @@ pub const SUMMARY_ENV: &str = "FUZZ_SUMMARY";
 pub const DEFAULT_SECONDS: f64 = 3.0;
 /// The seed of a run that names none, so CI runs the same cases every time.
 pub const DEFAULT_SEED: u64 = 27;
-/// One case taking longer than this (s) is a hang: the slowest legitimate case, a loader
-/// unpacking and loading three FMUs in a debug build, takes well under a second.
+/// One case taking longer than this (s) is a hang: a case of this suite takes milliseconds,
+/// the slowest (a package of several FMUs loaded in a debug build) well under a second.
 pub const DEFAULT_HANG_SECONDS: f64 = 10.0;
 
 /// Settings of one run.
