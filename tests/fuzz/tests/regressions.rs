@@ -26,8 +26,10 @@ fn archive() {
     replay::<Archive>("archive", target_tmp(), &regressions("archive"));
 }
 
-/// A signal with rows at 0.1 s and 1.8e308 s asked for its value at 1e308 s: the linear
-/// interpolation's product overflowed to -inf.
+/// `interpolation-overflows.csv`: a signal with rows at 0.1 s and 1.8e308 s asked for its
+/// value at 1e308 s, where the linear interpolation's product overflowed to -inf.
+/// `subnormal-row-spacing.csv`: rows 5e-324 s apart, which an interpolation that halves
+/// the times to avoid that overflow turns into 0/0.
 #[test]
 fn signals() {
     replay::<Signals>("signals", target_tmp(), &regressions("signals"));
