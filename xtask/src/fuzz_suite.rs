@@ -50,8 +50,9 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
         .map(|f| FmuCrate { ..*f })
         .collect();
     package::build_and_package(root, &pool, "fmu")?;
-    let summary_file = root.join("target/fuzz-summary.jsonl");
-    std::fs::create_dir_all(root.join("target"))?;
+    let target_dir = package::target_dir(root);
+    std::fs::create_dir_all(&target_dir)?;
+    let summary_file = target_dir.join("fuzz-summary.jsonl");
     let _ = std::fs::remove_file(&summary_file);
     let seconds_text = seconds.to_string();
     let seed_text = seed.map(|s| s.to_string());
