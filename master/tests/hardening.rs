@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{oscillator_fmu, repack, stderr, stdout, write_system};
+use common::{cosim, oscillator_fmu, repack, stderr, stdout, write_system};
 use e2e::artifacts::venv_python;
 
 const COSIM: &str = env!("CARGO_BIN_EXE_cosim");
@@ -28,6 +28,18 @@ parameters = { step_cost = 0.001 }
 
 /// The longest any of these runs may take to react (s).
 const PATIENCE: Duration = Duration::from_secs(30);
+
+/// `cosim run system --out out` with `extra` arguments, to its end.
+fn run_into(system: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "run",
+        system.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    cosim(&args)
+}
 
 /// Starts `cosim run system --out out` with its own temp dir `tmp`, output to `log`.
 fn start_run(system: &Path, out: &Path, tmp: &Path) -> Child {
@@ -242,15 +254,7 @@ fn a_second_run_into_a_directory_in_use_fails_and_leaves_the_first_one_alone() {
     wait_for(&out.join("run.json").with_file_name(".cosim.lock"));
     wait_for(&out.join("results.csv"));
     std::thread::sleep(Duration::from_millis(300));
-    let second = Command::new(COSIM)
-        .args([
-            "run",
-            system.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let second = run_into(&system, &out, &[]);
     let message = stderr(&second);
     assert!(!second.status.success());
     assert!(
@@ -268,16 +272,7 @@ fn a_second_run_into_a_directory_in_use_fails_and_leaves_the_first_one_alone() {
     let table = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(table.matches("time,").count(), 1, "one header only");
     // Once the first run has ended, the directory is free again.
-    let third = Command::new(COSIM)
-        .args([
-            "run",
-            system.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(["--stop-time", "0.05"])
-        .output()
-        .unwrap();
+    let third = run_into(&system, &out, &["--stop-time", "0.05"]);
     assert!(third.status.success(), "{}", stderr(&third));
 }
 
@@ -298,15 +293,7 @@ parameters = { x0 = 2.2e-308, m = 1e300, k = 3.0e-7, c = 1e-300 }
 "#,
     );
     let out = dir.path().join("out");
-    let run = Command::new(COSIM)
-        .args([
-            "run",
-            system.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let run = run_into(&system, &out, &[]);
     assert!(run.status.success(), "{}", stderr(&run));
     let csv = out.join("results.csv");
     let table = std::fs::read_to_string(&csv).unwrap();
@@ -375,10 +362,7 @@ fn info_lists_a_variable_whose_name_and_unit_are_longer_than_any_format_width() 
         },
         &[],
     );
-    let output = Command::new(COSIM)
-        .args(["info", fmu.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let output = cosim(&["info", fmu.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = stdout(&output);
     let row = text
@@ -453,15 +437,7 @@ fn stop_time_and_step_come_from_the_fmus_default_experiment_when_the_file_has_no
         "[[instance]]\nname = \"mass\"\nfmu = \"{oscillator}\"\n",
     );
     let out = dir.path().join("out");
-    let output = Command::new(COSIM)
-        .args([
-            "run",
-            system.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let output = run_into(&system, &out, &[]);
     assert!(output.status.success(), "{}", stderr(&output));
     // The Oscillator's DefaultExperiment: 10 s in steps of 0.01 s.
     assert!(
@@ -495,10 +471,7 @@ fn stop_time_and_step_come_from_the_fmus_default_experiment_when_the_file_has_no
         ),
     )
     .unwrap();
-    let output = Command::new(COSIM)
-        .args(["check", system.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let output = cosim(&["check", system.to_str().unwrap()]);
     assert!(!output.status.success());
     assert!(
         stderr(&output).contains(
@@ -520,10 +493,7 @@ fn an_algebraic_loop_through_direct_feedthrough_is_named_at_setup() {
     };
     let check = |text: &str| {
         let system = write_system(dir.path(), text);
-        let output = Command::new(COSIM)
-            .args(["check", system.to_str().unwrap()])
-            .output()
-            .unwrap();
+        let output = cosim(&["check", system.to_str().unwrap()]);
         assert!(output.status.success(), "{}", stderr(&output));
         stderr(&output)
     };
@@ -551,10 +521,7 @@ fn a_library_that_cannot_be_loaded_gets_the_loaders_reason_once() {
         },
         &[],
     );
-    let output = Command::new(COSIM)
-        .args(["info", fmu.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let output = cosim(&["info", fmu.to_str().unwrap()]);
     let message = stderr(&output);
     assert!(!output.status.success());
     assert_eq!(message.matches("cannot load").count(), 1, "{message}");
