@@ -93,6 +93,10 @@ enum Command {
         /// Communication step (s), overriding the file.
         #[arg(long)]
         step: Option<f64>,
+        /// Retry a step an FMU discards in halves, down to this step (s), overriding the
+        /// file's `min_step`.
+        #[arg(long)]
+        min_step: Option<f64>,
         /// Coupling algorithm, overriding the file.
         #[arg(long, value_parser = ["jacobi", "gauss-seidel"])]
         algorithm: Option<String>,
@@ -245,6 +249,7 @@ fn run_command(cli: Cli, interrupt: &Interrupt) -> Result<ExitCode> {
             out,
             stop_time,
             step,
+            min_step,
             algorithm,
             sequential,
             parallel,
@@ -258,6 +263,7 @@ fn run_command(cli: Cli, interrupt: &Interrupt) -> Result<ExitCode> {
             let overrides = Overrides {
                 stop_time,
                 step,
+                min_step,
                 algorithm: algorithm
                     .map(|a| a.parse::<AlgorithmKind>())
                     .transpose()

@@ -138,10 +138,14 @@ fn ssd(system: &System, sources: &[String]) -> String {
     }
     xml.push_str("  </ssd:System>\n");
     xml.push_str(&format!(
-        "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{SETTINGS_ANNOTATION}\">\n        <settings step=\"{:?}\" algorithm=\"{}\" order=\"{}\" initial_exchange=\"{}\"/>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n",
+        "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{SETTINGS_ANNOTATION}\">\n        <settings step=\"{:?}\"{} algorithm=\"{}\" order=\"{}\" initial_exchange=\"{}\"/>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n",
         system.start_time,
         system.stop_time,
         system.step,
+        system
+            .min_step
+            .map(|m| format!(" min_step=\"{m:?}\""))
+            .unwrap_or_default(),
         match system.algorithm {
             AlgorithmKind::Jacobi => "jacobi",
             AlgorithmKind::GaussSeidel => "gauss-seidel",

@@ -13,6 +13,8 @@ mod signals;
 
 use std::sync::Mutex;
 
+use fmi2::ffi::fmi2Status;
+
 pub use schedule::THREADS_PAY_OFF;
 pub use setup::initialize;
 
@@ -20,7 +22,7 @@ use crate::algorithm::{CouplingAlgorithm, Exchange, StepOutcome, lock};
 use crate::communication::{CommunicationPoints, communication_points};
 use crate::import::{FmuError, Instance};
 use crate::interrupt::Interrupt;
-use crate::observer::{FmuTiming, Observer, Outcome, Point, Report, StopError};
+use crate::observer::{FmuTiming, Observer, Outcome, Point, Report, Retry, StopError};
 use crate::results::WriteError;
 use crate::system::System;
 
@@ -49,6 +51,8 @@ struct Stepper<'s> {
     threads: bool,
     /// A stop request, checked before every step.
     interrupt: Interrupt,
+    /// The steps an FMU discarded and the master took again in halves.
+    retries: Vec<Retry>,
 }
 
 impl<'s> Execution<'s> {
@@ -67,6 +71,7 @@ impl<'s> Execution<'s> {
                 time: system.start_time,
                 threads: false,
                 interrupt: Interrupt::never(),
+                retries: Vec::new(),
             },
         })
     }
@@ -102,6 +107,7 @@ impl<'s> Execution<'s> {
             end_time: self.stepper.time,
             threads: self.stepper.threads,
             timings: &timings,
+            retries: &self.stepper.retries,
         })?;
         let failed = match result {
             Ok(_) => None,
@@ -173,7 +179,10 @@ impl Stepper<'_> {
             let Some((time, step)) = self.points.next() else {
                 return Ok(Some(Outcome::Completed));
             };
-            let outcome = algorithm.step(instances, &mut self.exchange, time, step)?;
+            let outcome = match self.system.min_step {
+                None => algorithm.step(instances, &mut self.exchange, time, step)?,
+                Some(min_step) => self.retrying(instances, algorithm, time, step, min_step)?,
+            };
             self.steps += 1;
             match outcome {
                 StepOutcome::Complete => {
@@ -196,5 +205,59 @@ impl Stepper<'_> {
             }
         }
         Ok(None)
+    }
+
+    /// One step from `time` by `step` (s) that rolls back and goes again in two halves when
+    /// an FMU discards it, each half likewise, down to `min_step` (s). Every FMU's state is
+    /// saved before each try; the recorded points stay those of the system's step.
+    fn retrying(
+        &mut self,
+        instances: &[Mutex<Instance>],
+        algorithm: &mut dyn CouplingAlgorithm,
+        time: f64,
+        step: f64,
+        min_step: f64,
+    ) -> Result<StepOutcome, FmuError> {
+        for instance in instances {
+            lock(instance).save_state()?;
+        }
+        let error = match algorithm.step(instances, &mut self.exchange, time, step) {
+            Err(error) if error.function == "fmi2DoStep" && error.status == fmi2Status::DISCARD => {
+                error
+            }
+            other => return other,
+        };
+        let half = step / 2.0;
+        if half < min_step {
+            return Err(FmuError {
+                message: Some(format!(
+                    "{} (halving the {step} s step would go below min_step = {min_step} s)",
+                    error.message.as_deref().unwrap_or("the step was discarded")
+                )),
+                ..error
+            });
+        }
+        log::info!(
+            "instance \"{}\" discarded the step from t = {time} s by {step} s: taking it in halves",
+            error.instance
+        );
+        self.retries.push(Retry {
+            time,
+            step,
+            instance: error.instance.clone(),
+        });
+        // Back to the step's start: the saved states, and the outputs read from them (an
+        // input holds what it had, being part of its FMU's state).
+        for (index, instance) in instances.iter().enumerate() {
+            let mut instance = lock(instance);
+            instance.restore_state(time)?;
+            self.exchange.read_outputs(index, &instance)?;
+        }
+        let first = self.retrying(instances, algorithm, time, half, min_step)?;
+        if first != StepOutcome::Complete {
+            return Ok(first);
+        }
+        signals::apply_all(&self.system.signals, time + half, instances)?;
+        self.retrying(instances, algorithm, time + half, step - half, min_step)
     }
 }

@@ -60,6 +60,8 @@ pub struct Instance {
     /// The FMU returned fmi2Fatal: no further call, not even fmi2FreeInstance (FMI 2.0,
     /// 2.1.3), is allowed.
     fatal: std::cell::Cell<bool>,
+    /// The state [`Instance::save_state`] saved last (null before), freed on drop.
+    saved: fmi2FMUstate,
     _logger: Box<Logger>,
     _callbacks: Box<fmi2CallbackFunctions>,
 }
@@ -118,6 +120,7 @@ impl Instance {
             do_step_calls: 0,
             timing_stride: 1,
             fatal: std::cell::Cell::new(false),
+            saved: std::ptr::null_mut(),
             _logger: logger,
             _callbacks: callbacks,
         })
@@ -299,6 +302,31 @@ impl Instance {
             .collect())
     }
 
+    /// `fmi2GetFMUstate` into the instance's one saved state (the FMU reuses its memory from
+    /// the second save on), for [`Instance::restore_state`] to roll back to.
+    pub fn save_state(&mut self) -> Result<(), FmuError> {
+        // SAFETY: live component; `saved` is null or a state this instance got before.
+        let status = unsafe { (self.api.fmi2GetFMUstate)(self.component, &mut self.saved) };
+        self.check("fmi2GetFMUstate", status)
+    }
+
+    /// `fmi2SetFMUstate` to the state [`Instance::save_state`] saved last, at `time` (s).
+    pub fn restore_state(&mut self, time: f64) -> Result<(), FmuError> {
+        self.time = time;
+        if self.saved.is_null() {
+            return Err(FmuError {
+                instance: self.name.clone(),
+                function: "fmi2SetFMUstate",
+                status: fmi2Status::ERROR,
+                time,
+                message: Some("no state was saved to roll back to".into()),
+            });
+        }
+        // SAFETY: live component and a state it returned.
+        let status = unsafe { (self.api.fmi2SetFMUstate)(self.component, self.saved) };
+        self.check("fmi2SetFMUstate", status)
+    }
+
     /// `fmi2DoStep` from `time` by `step`. A discard with `fmi2Terminated` true ends the run
     /// cleanly ([`StepResult::Terminated`]); any other discard, or an error, is an error.
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<StepResult, FmuError> {
@@ -356,6 +384,10 @@ impl Drop for Instance {
             std::mem::forget(self.fmu.clone());
             log::warn!("instance \"{}\" returned fmi2Fatal: not freed", self.name);
             return;
+        }
+        if !self.saved.is_null() {
+            // SAFETY: live component, a state it returned, freed once.
+            unsafe { (self.api.fmi2FreeFMUstate)(self.component, &mut self.saved) };
         }
         // SAFETY: the component is live and freed exactly once, before the logger and
         // callbacks it refers to (fields drop after this body).

@@ -37,6 +37,8 @@ pub struct Overrides {
     pub stop_time: Option<f64>,
     /// `--step` (s).
     pub step: Option<f64>,
+    /// `--min-step` (s).
+    pub min_step: Option<f64>,
     /// `--algorithm`.
     pub algorithm: Option<AlgorithmKind>,
     /// `--sequential` / `--parallel`: overrides `parallel`.

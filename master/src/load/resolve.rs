@@ -68,6 +68,10 @@ impl Resolver<'_> {
         };
         let timing = timing(&instances, &parsed, overrides)?;
         check_capabilities(&instances, &timing)?;
+        let min_step = overrides.min_step.or(parsed.min_step);
+        if let Some(min_step) = min_step {
+            check_retry(&instances, min_step, timing.step)?;
+        }
         let algorithm = match (overrides.algorithm, &parsed.algorithm) {
             (Some(kind), _) => kind,
             (None, Some(text)) => text.parse()?,
@@ -79,6 +83,7 @@ impl Resolver<'_> {
             start_time: timing.start_time,
             stop_time: timing.stop_time,
             step: timing.step,
+            min_step,
             algorithm,
             parallel,
             order,
@@ -277,6 +282,37 @@ fn timing(
         stop_time,
         step,
     })
+}
+
+/// Whether a run can retry discarded steps down to `min_step` (s): a positive step no
+/// longer than `step`, and FMUs that can roll back and change their step.
+fn check_retry(instances: &[InstanceSpec], min_step: f64, step: f64) -> Result<(), String> {
+    if !(min_step.is_finite() && min_step > 0.0 && min_step <= step) {
+        return Err(format!(
+            "min_step = {min_step} s must be > 0 and no longer than step = {step} s"
+        ));
+    }
+    for instance in instances {
+        let cs = instance.fmu.description.co_simulation.as_ref();
+        let missing = [
+            (
+                "canGetAndSetFMUstate",
+                cs.is_some_and(|cs| cs.can_get_and_set_fmu_state),
+            ),
+            (
+                "canHandleVariableCommunicationStepSize",
+                cs.is_some_and(|cs| cs.can_handle_variable_communication_step_size),
+            ),
+        ];
+        if let Some((capability, _)) = missing.iter().find(|(_, has)| !has) {
+            return Err(format!(
+                "min_step retries discarded steps, which needs every FMU to roll back and change its step, and instance \"{}\" ({}) has {capability} = false",
+                instance.name,
+                instance.fmu_path.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Whether every FMU can take the run: a shorter last step needs

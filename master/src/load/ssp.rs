@@ -148,6 +148,8 @@ struct SscAnnotation {
 struct CosimSettings {
     #[serde(rename = "@step", default)]
     step: Option<f64>,
+    #[serde(rename = "@min_step", default)]
+    min_step: Option<f64>,
     #[serde(rename = "@algorithm", default)]
     algorithm: Option<String>,
     #[serde(rename = "@order", default)]
@@ -182,6 +184,9 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
     if let Some(settings) = settings {
         if let Some(step) = settings.step {
             out += &format!("step = {}\n", float(step));
+        }
+        if let Some(min_step) = settings.min_step {
+            out += &format!("min_step = {}\n", float(min_step));
         }
         if let Some(algorithm) = &settings.algorithm {
             out += &format!("algorithm = {}\n", quote(algorithm));

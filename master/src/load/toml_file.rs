@@ -39,6 +39,8 @@ pub(super) struct SystemFile {
     pub stop_time: Option<f64>,
     /// Communication step (s).
     pub step: Option<f64>,
+    /// The shortest step a discarded step is halved down to (s); none: no retry.
+    pub min_step: Option<f64>,
     /// `jacobi` or `gauss-seidel`.
     pub algorithm: Option<String>,
     /// `true`, `false` or `"auto"`.

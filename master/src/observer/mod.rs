@@ -73,6 +73,17 @@ pub struct Point<'a> {
     pub instances: &'a [Mutex<Instance>],
 }
 
+/// A communication step an FMU discarded, which the master took again in halves.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Retry {
+    /// Its start (s).
+    pub time: f64,
+    /// The step that was discarded (s).
+    pub step: f64,
+    /// The instance that discarded it.
+    pub instance: String,
+}
+
 /// What a run that started did, for [`Observer::finished`].
 pub struct Report<'a> {
     /// How it ended, or the error that stopped it.
@@ -85,6 +96,9 @@ pub struct Report<'a> {
     pub threads: bool,
     /// Per instance time inside `fmi2DoStep`.
     pub timings: &'a [FmuTiming],
+    /// The steps retried in halves, in order (a halved step that was discarded again is
+    /// listed again).
+    pub retries: &'a [Retry],
 }
 
 /// Something that follows a run. Every hook does nothing unless implemented; an error from
@@ -205,6 +219,7 @@ mod tests {
             end_time: 0.0,
             threads: false,
             timings: &[],
+            retries: &[],
         };
         let error = observers.finished(&report).unwrap_err();
         assert_eq!(error.path, PathBuf::from("second"));

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{Observer, Outcome, Report};
+use super::{Observer, Outcome, Report, Retry};
 use crate::import::FmuError;
 use crate::results::{JSON_FILE, WriteError, write_json};
 use crate::system::{AlgorithmKind, System};
@@ -62,6 +62,7 @@ impl<'a> RunRecord<'a> {
                     })
                     .collect()
             }),
+            retried_steps: run.map_or(&[], |r| r.retries),
         };
         // Through a JSON value, whose objects keep their keys sorted, as the record always
         // has (the system's fields included).
@@ -114,6 +115,9 @@ struct Record<'a> {
     /// Time inside `fmi2DoStep` per FMU.
     #[serde(skip_serializing_if = "Option::is_none")]
     fmus: Option<Vec<FmuRecord<'a>>>,
+    /// The steps an FMU discarded and the master took again in halves.
+    #[serde(skip_serializing_if = "<[Retry]>::is_empty")]
+    retried_steps: &'a [Retry],
 }
 
 /// `outcome` of `run.json`.

@@ -137,6 +137,11 @@ pub struct System {
     pub stop_time: f64,
     /// Communication step (s).
     pub step: f64,
+    /// With a value, a step an FMU discards (fmi2Discard without terminating) is rolled
+    /// back and taken again in halves, down to this step (s); without, a discard ends the
+    /// run with an error.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_step: Option<f64>,
     /// Coupling scheme.
     pub algorithm: AlgorithmKind,
     /// Jacobi: whether FMUs step on their own threads.
