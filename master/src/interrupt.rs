@@ -48,8 +48,7 @@ impl Interrupt {
         Ok(interrupt)
     }
 
-    /// A request no signal raises (for runs that are not stopped by signals, and tests,
-    /// which raise it with [`Interrupt::request`]).
+    /// A request no signal raises, for runs that are not stopped by signals.
     pub fn never() -> Self {
         Self {
             stop: Arc::new(AtomicBool::new(false)),
@@ -62,19 +61,13 @@ impl Interrupt {
         self.stop.load(Ordering::SeqCst)
     }
 
-    /// Requests a stop as SIGINT would.
-    pub fn request(&self) {
-        self.code.store(SIGNALS[0].1, Ordering::SeqCst);
-        self.stop.store(true, Ordering::SeqCst);
-    }
-
     /// The flag itself, for code that polls an `AtomicBool`.
     pub fn flag(&self) -> &AtomicBool {
         &self.stop
     }
 
     /// The exit code for the signal that stopped the process: 130 for SIGINT, 143 for
-    /// SIGTERM, 129 for SIGHUP (130 when only [`Interrupt::request`] raised it).
+    /// SIGTERM, 129 for SIGHUP.
     pub fn exit_code(&self) -> u8 {
         match self.code.load(Ordering::SeqCst) {
             0 => SIGNALS[0].1 as u8,

@@ -221,8 +221,8 @@ fn main() -> ExitCode {
         }
     };
     if interrupt.requested() {
-        // info, check and export-ssp do not look at the request: they end as they would,
-        // only with the signal's exit code.
+        // The one place a signal sets the exit code: a run or a sweep stopped early for it,
+        // info, check and export-ssp ended as they would.
         return ExitCode::from(interrupt.exit_code());
     }
     code
@@ -312,9 +312,6 @@ fn run_command(cli: Cli, interrupt: &Interrupt) -> Result<ExitCode> {
                 summary.csv.display(),
                 summary.json.display()
             );
-            if let Outcome::Interrupted { .. } = summary.outcome {
-                return Ok(ExitCode::from(interrupt.exit_code()));
-            }
         }
         Command::Sweep { action } => return sweep(action, interrupt),
     }
@@ -373,7 +370,6 @@ fn sweep(action: SweepAction, interrupt: &Interrupt) -> Result<ExitCode> {
             }
             if summary.interrupted {
                 tell!("interrupted: run the same command again to go on");
-                return Ok(ExitCode::from(interrupt.exit_code()));
             }
             if !summary.failed.is_empty() {
                 return Ok(ExitCode::FAILURE);

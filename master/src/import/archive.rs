@@ -3,7 +3,7 @@
 //! the archive must stay within [`UnpackLimits`], so that an archive bomb is refused instead
 //! of filling the memory or the disk. Entries are streamed to disk, never held whole.
 
-use std::io::{Read, Write};
+use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -158,21 +158,16 @@ fn unpack_under(
             }
             std::fs::create_dir_all(parent).map_err(io)?;
         }
-        if entry.is_dir {
-            if target.is_file() {
-                return Err(bad(format!(
-                    "entry \"{}\" is both a file and a directory",
-                    entry.relative.display()
-                )));
-            }
-            std::fs::create_dir_all(&target).map_err(io)?;
-            continue;
-        }
-        if target.is_dir() {
+        // An earlier entry of the same name, of the other kind.
+        if (entry.is_dir && target.is_file()) || (!entry.is_dir && target.is_dir()) {
             return Err(bad(format!(
                 "entry \"{}\" is both a file and a directory",
                 entry.relative.display()
             )));
+        }
+        if entry.is_dir {
+            std::fs::create_dir_all(&target).map_err(io)?;
+            continue;
         }
         let mut source = archive.by_index(index).map_err(|e| bad(e.to_string()))?;
         // Written as a plain file whatever the entry claims (no symlinks: see check_entries).
@@ -182,7 +177,6 @@ fn unpack_under(
         if written > remaining {
             return Err(too_large());
         }
-        sink.flush().map_err(io)?;
         remaining -= written;
     }
     Ok(dir)
