@@ -435,3 +435,15 @@ impl Drop for Instance<'_> {
         unsafe { (self.fmu.api.fmi2FreeInstance)(self.component) }
     }
 }
+
+/// The Flow FMU's cheapest beam that still builds its lattice, for the C-ABI tests: 10 mm
+/// cells (five across the 50 mm square) in a 0.75 m x 0.5 m domain, at the rig's 4 m/s. Set
+/// with [`Instance::set_reals`] before initialization.
+pub const COARSE_BEAM: [(&str, f64); 6] = [
+    ("resolution", 0.01),
+    ("domain_upstream", 0.25),
+    ("domain_downstream", 0.5),
+    ("domain_below", 0.25),
+    ("domain_above", 0.25),
+    ("speed", 4.0),
+];

@@ -5,7 +5,7 @@
 
 use e2e::artifacts::flow_fmu;
 use e2e::fmu::LoadedFmu;
-use e2e::host::{Instance, instantiate};
+use e2e::host::{COARSE_BEAM, Instance, instantiate};
 use e2e::python::assert_fmpy_validates;
 use fmi2::ffi::*;
 
@@ -22,14 +22,7 @@ const MAP_FILE: u32 = 4;
 /// A coarse beam (5 cells per edge) in a small domain, not yet initialized.
 fn coarse<'a>(fmu: &'a LoadedFmu, name: &str) -> Instance<'a> {
     let instance = instantiate(fmu, name);
-    instance.set_reals(&[
-        ("resolution", 0.01),
-        ("domain_upstream", 0.25),
-        ("domain_downstream", 0.5),
-        ("domain_below", 0.25),
-        ("domain_above", 0.25),
-        ("speed", 4.0),
-    ]);
+    instance.set_reals(&COARSE_BEAM);
     instance
 }
 

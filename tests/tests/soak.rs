@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use e2e::artifacts::{flow_fmu, oscillator_fmu, vehicle_fmu};
 use e2e::fmu::LoadedFmu;
-use e2e::host::{Instance, instantiate};
+use e2e::host::{COARSE_BEAM, Instance, instantiate};
 use fmi2::ffi::*;
 
 /// Measured instantiate/step/free cycles of each FMU.
@@ -163,20 +163,12 @@ impl Soak {
 
 fn no_parameters(_: &Instance) {}
 
-/// The Flow FMU's cheapest run that still builds its lattice: the coarse beam of the Flow
-/// tests (10 mm cells, five across the 50 mm beam, in a domain of 0.75 m x 0.5 m) at the
-/// rig's 4 m/s, without the warm-up cache on disk.
+/// The Flow FMU's cheapest run that still builds its lattice: [`COARSE_BEAM`], without the
+/// warm-up cache on disk.
 fn coarse_beam(instance: &Instance) {
     const CACHE_DIR: u32 = 2;
     assert_eq!(instance.set_string(&[CACHE_DIR], &["off"]), fmi2Status::OK);
-    instance.set_reals(&[
-        ("resolution", 0.01),
-        ("domain_upstream", 0.25),
-        ("domain_downstream", 0.5),
-        ("domain_below", 0.25),
-        ("domain_above", 0.25),
-        ("speed", 4.0),
-    ]);
+    instance.set_reals(&COARSE_BEAM);
 }
 
 #[test]
