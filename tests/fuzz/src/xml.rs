@@ -91,6 +91,29 @@ fn matching_end(text: &str, name: &str, from: usize) -> Option<usize> {
     }
 }
 
+/// An XML input from `text`: up to six structure-aware mutations ([`mutate`], three times in
+/// four), then byte-level ones ([`crate::mutate::mutate`] with `tokens` and `others`, one time
+/// in three).
+pub fn mutated_document(
+    rng: &mut Rng,
+    mut text: String,
+    value: &mut dyn FnMut(&mut Rng) -> String,
+    names: &[&str],
+    tokens: &[&str],
+    others: &[Vec<u8>],
+) -> Vec<u8> {
+    if !rng.one_in(4) {
+        for _ in 0..rng.small_count(6) {
+            mutate(rng, &mut text, value, names);
+        }
+    }
+    let mut bytes = text.into_bytes();
+    if rng.one_in(3) {
+        crate::mutate::mutate(rng, &mut bytes, tokens, others, 4);
+    }
+    bytes
+}
+
 /// Applies one structural mutation to `text`. `value` makes attribute values, `names`
 /// gives attribute names to rename to or add.
 pub fn mutate(

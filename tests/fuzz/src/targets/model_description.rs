@@ -153,20 +153,18 @@ impl Target for ModelDescription {
     }
 
     fn generate(&mut self, rng: &mut Rng) -> Vec<u8> {
-        let mut text = match rng.below(4) {
+        let text = match rng.below(4) {
             0 => generated(rng),
             _ => rng.pick(&self.seeds).clone(),
         };
-        if !rng.one_in(4) {
-            for _ in 0..rng.small_count(6) {
-                crate::xml::mutate(rng, &mut text, &mut attribute_value, NAMES);
-            }
-        }
-        let mut bytes = text.into_bytes();
-        if rng.one_in(3) {
-            crate::mutate::mutate(rng, &mut bytes, TOKENS, &self.seed_bytes, 4);
-        }
-        bytes
+        crate::xml::mutated_document(
+            rng,
+            text,
+            &mut attribute_value,
+            NAMES,
+            TOKENS,
+            &self.seed_bytes,
+        )
     }
 
     fn check(&mut self, input: &[u8]) -> Result<Verdict, String> {
