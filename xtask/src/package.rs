@@ -65,14 +65,13 @@ pub fn build_and_package_for(
     Ok(written)
 }
 
-/// Fails, naming the file, unless `binary` would load on `target`'s platform.
+/// Fails, naming the file, unless `binary` would load on `target`'s platform: the glibc
+/// floor on linux64, the FMI exports on win64.
 fn check_binary(target: &Target, path: &Path, binary: &[u8]) -> Result<()> {
     let checked = if target.platform == LINUX64 {
         check_glibc_floor(binary)
-    } else if target.platform == WIN64 {
-        check_fmi_exports(binary)
     } else {
-        Ok(())
+        check_fmi_exports(binary)
     };
     checked.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
