@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Oscillator" guid="{5d6c4f1e-2b7a-4c1d-9e3f-0a8b7c6d5e41}" description="1-DOF mass-spring-damper m x'' + c x' + k x = force, integrated exactly over each communication step" version="0.1.0" generationTool="fmi2 (Rust) 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="Oscillator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <CoSimulation modelIdentifier="Oscillator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -50,7 +50,7 @@
     <ScalarVariable name="v0" valueReference="4" description="Initial velocity" causality="parameter" variability="fixed">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="force" valueReference="5" description="External force, held constant over each communication step" causality="input" variability="continuous">
+    <ScalarVariable name="force" valueReference="5" description="External force, held over each communication step, or ramped with the slope set by fmi2SetRealInputDerivatives" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x" valueReference="6" description="Position" causality="output" variability="continuous">

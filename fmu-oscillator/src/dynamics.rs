@@ -198,6 +198,26 @@ impl Propagator {
     }
 }
 
+impl Propagator {
+    /// The exact state one step later from `state` under the force `force + slope * s` (N,
+    /// with `slope` in N/s and `s` the time since the step's start): a first-order hold
+    /// of the input. With `slope = 0` it gives bit for bit what [`Propagator::step`] gives.
+    #[must_use]
+    pub fn step_ramp(&self, state: OscillatorState, force: f64, slope: f64) -> OscillatorState {
+        let held = self.step(state, force);
+        if slope == 0.0 {
+            return held;
+        }
+        // The ramp's response from rest, by linearity: its velocity is the response to the
+        // constant acceleration g1 = slope / m, so it gains P g1, and its position R g1.
+        let g1 = slope / self.params.mass;
+        OscillatorState {
+            position: held.position + self.coef.r * g1,
+            velocity: held.velocity + self.coef.p * g1,
+        }
+    }
+}
+
 /// Coefficients of one exact step (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct StepCoefficients {
@@ -207,6 +227,9 @@ struct StepCoefficients {
     p: f64,
     /// `K = 1 - M22 = 2 alpha h D1 + w0sq h^2 D2`, dimensionless.
     k: f64,
+    /// `R = h^3 D3`, `D3 = exp[0, 0, mu1, mu2]`: position gained per unit of jerk `g1`
+    /// (the force's slope over m), in s^3.
+    r: f64,
 }
 
 /// Above this modulus of the largest scaled eigenvalue, `D2` comes from closed forms.
@@ -233,6 +256,7 @@ impl StepCoefficients {
         let d1; // D1 = exp[mu1, mu2]
         let p; // P = h^2 D2, s^2
         let q; // Q = w0sq h^2 D2 = 1 - M11
+        let cubic; // R = h^3 D3, s^3
         if disc >= 0.0 {
             // Real eigenvalues mu1 = -ah + r (slow) and mu2 = -ah - r (fast), both <= 0.
             let r = disc.sqrt() * h;
@@ -242,15 +266,18 @@ impl StepCoefficients {
             let mu1 = if wh == 0.0 { 0.0 } else { -(wh * (wh / sum)) };
             // D1 = (e^mu1 - e^mu2) / (mu1 - mu2) = e^mu1 (1 - e^(-2r)) / (2r).
             d1 = mu1.exp() * exprel(-2.0 * r);
-            let d2 = if sum <= SERIES_RADIUS {
-                d2_series(-2.0 * ah, w0sq * h * h)
+            let (d2, d3) = if sum <= SERIES_RADIUS {
+                series(-2.0 * ah, w0sq * h * h)
             } else {
                 // D2 = (exp[0, mu1] - exp[mu1, mu2]) / (0 - mu2). Here |mu2| > 1 and
                 // |mu2| D2 >= ~0.26 while both terms are <= 1, so little precision is lost.
-                (exprel(mu1) - d1) / sum
+                let d2 = (exprel(mu1) - d1) / sum;
+                // D3 = (exp[0, 0, mu1] - exp[0, mu1, mu2]) / (0 - mu2), likewise.
+                (d2, (exprel2(mu1) - d2) / sum)
             };
             p = h * (h * d2);
             q = w0sq * p;
+            cubic = h * (h * (h * d3));
         } else {
             // Complex pair mu = -ah +- i s with s = sqrt(w0sq - alpha^2) h > 0, |mu| = w0 h.
             let s = (-disc).sqrt() * h;
@@ -259,20 +286,27 @@ impl StepCoefficients {
             // D1 = e^(-ah) sin(s) / s.
             d1 = e * sinc_s;
             if wh <= SERIES_RADIUS {
-                p = h * (h * d2_series(-2.0 * ah, w0sq * h * h));
+                let (d2, d3) = series(-2.0 * ah, w0sq * h * h);
+                p = h * (h * d2);
                 q = w0sq * p;
+                cubic = h * (h * (h * d3));
             } else {
                 // 1 - M11 = 1 - e^(-ah) (cos s + ah sin(s)/s), written with expm1 and
                 // 2 sin^2(s/2) so that no term has the form 1 - (something close to 1).
                 let half = (0.5 * s).sin();
                 q = -(-ah).exp_m1() + e * (2.0 * half * half) - e * ah * sinc_s;
                 p = q / w0sq; // w0sq > 0 here because wh > 1
+                // From the equation of motion of the ramp's response at the step's end,
+                // m R'' + c R' + k R = m h with R' = P and R'' = M12: with wh > 1 the
+                // terms cancel by at most a factor 6 / wh^2 < 6.
+                cubic = (h - h * d1 - 2.0 * alpha * p) / w0sq;
             }
         }
         StepCoefficients {
             m12: h * d1,
             p,
             k: 2.0 * ah * d1 + q,
+            r: cubic,
         }
     }
 }
@@ -288,24 +322,44 @@ fn sinc(x: f64) -> f64 {
     if x == 0.0 { 1.0 } else { x.sin() / x }
 }
 
-/// Taylor series of `D2 = exp[0, mu1, mu2] = sum_n h_n / (n+2)!` for the eigenvalue pair
-/// with `sigma = mu1 + mu2` and `pi = mu1 mu2`, valid for `|mu1|, |mu2| <= 1`.
+/// `(e^x - 1 - x) / x^2`, the divided difference `exp[0, 0, x]` (value 1/2 at `x = 0`):
+/// its Taylor series for `|x| <= 1`, where the closed form would cancel, the closed form
+/// beyond (which then loses at most a few bits).
+fn exprel2(x: f64) -> f64 {
+    if x.abs() <= 1.0 {
+        // sum_n x^n / (n+2)!, nested from the 20th term (truncation < 1e-20).
+        (0..20)
+            .rev()
+            .fold(0.0, |acc, n| (1.0 + x * acc) / (n as f64 + 2.0))
+    } else {
+        (x.exp_m1() - x) / (x * x)
+    }
+}
+
+/// Taylor series of `D2 = exp[0, mu1, mu2] = sum_n h_n / (n+2)!` and
+/// `D3 = exp[0, 0, mu1, mu2] = sum_n h_n / (n+3)!` for the eigenvalue pair with
+/// `sigma = mu1 + mu2` and `pi = mu1 mu2`, valid for `|mu1|, |mu2| <= 1`.
 ///
-/// `h_n = sum_{i+j=n} mu1^i mu2^j` are the complete homogeneous symmetric polynomials. They
-/// follow the real recurrence `h_n = sigma h_{n-1} - pi h_{n-2}`, so complex eigenvalues need
-/// no complex arithmetic. The sum is evaluated backwards in nested form, small terms first.
-fn d2_series(sigma: f64, pi: f64) -> f64 {
+/// `h_n = sum_{i+j=n} mu1^i mu2^j` are the complete homogeneous symmetric polynomials (the
+/// zeros add nothing to them). They follow the real recurrence
+/// `h_n = sigma h_{n-1} - pi h_{n-2}`, so complex eigenvalues need no complex arithmetic.
+/// Each sum is evaluated backwards in nested form, small terms first.
+fn series(sigma: f64, pi: f64) -> (f64, f64) {
     let mut hs = [0.0_f64; SERIES_TERMS];
     hs[0] = 1.0;
     hs[1] = sigma;
     for n in 2..SERIES_TERMS {
         hs[n] = sigma * hs[n - 1] - pi * hs[n - 2];
     }
-    // sum_n hs[n]/(n+2)! = (1/2)(hs[0] + (1/3)(hs[1] + (1/4)(hs[2] + ...)))
-    hs.iter()
-        .enumerate()
-        .rev()
-        .fold(0.0, |acc, (n, &hn)| (hn + acc) / (n as f64 + 2.0))
+    // sum_n hs[n] k! / (n+k)! = (1/k)(hs[0] + (1/(k+1))(hs[1] + (1/(k+2))(hs[2] + ...)))
+    let nested = |k: f64| {
+        hs.iter()
+            .enumerate()
+            .rev()
+            .fold(0.0, |acc, (n, &hn)| (hn + acc) / (n as f64 + k))
+    };
+    // 2! = 2 and 3! = 2 * 3.
+    (nested(2.0), nested(3.0) / 2.0)
 }
 
 #[cfg(test)]
@@ -809,6 +863,152 @@ mod tests {
             println!("energy, undamped m={m} k={k:.4} h={h}, 1e5 steps: max rel drift {worst:.2e}");
             assert!(worst <= 1e-12);
         }
+    }
+
+    /// A force ramp `F0 + F1 t` is a constant force for `z = x - F1 t / k + c F1 / k^2`
+    /// (k > 0), so the textbook constant-force solution gives the ramp's.
+    fn ramp_reference(
+        kind: Reference,
+        p: &OscillatorParameters,
+        (x0, v0): (f64, f64),
+        (f0, f1): (f64, f64),
+        t: f64,
+    ) -> (f64, f64) {
+        let (k, c) = (p.stiffness, p.damping);
+        let shift = c * f1 / (k * k);
+        let (z, dz) = reference(kind, p, x0 + shift, v0 - f1 / k, f0, t);
+        (z + f1 * t / k - shift, dz + f1 / k)
+    }
+
+    #[test]
+    fn force_ramp_steps_match_the_textbook_solution() {
+        // Every branch: the series (|mu| <= 1), the complex closed form (w0 h > 1), the real
+        // divided differences (sum > 1, w0 h <= 1 for c = 20, k = 1, h >= 0.05).
+        let (m1, k1) = one_hz();
+        let (mb, kb, cb) = beam();
+        let cases = [
+            (Reference::Underdamped, params(m1, k1, 0.5)),
+            (Reference::Underdamped, params(mb, kb, cb)),
+            (Reference::Undamped, params(m1, k1, 0.0)),
+            (Reference::Critical, params(1.0, 1.0, 2.0)),
+            (Reference::OverdampedExp, params(m1, k1, 20.0)),
+            (Reference::OverdampedExp, params(1.0, 1.0, 20.0)),
+            (Reference::OverdampedHyperbolic, params(1.0, 1.0, 3.0)),
+        ];
+        // The reference subtracts its shift from z, so it is only as accurate as the larger of
+        // the two allows: the scale includes the shift's size.
+        let tol = 1e-12;
+        let mut worst = 0.0_f64;
+        for (kind, p) in cases {
+            let mut h = 1e-3;
+            while h <= 3.0 {
+                for &(start, force) in &[((0.05, -0.4), (FORCED, 7.0)), ((0.0, 0.0), (0.0, -3.0))] {
+                    let samples: Vec<_> = (0..=64)
+                        .map(|i| ramp_reference(kind, &p, start, force, h * i as f64 / 64.0))
+                        .collect();
+                    let (k, c) = (p.stiffness, p.damping);
+                    let shift = (c * force.1 / (k * k)).abs() + (force.1 * h / k).abs();
+                    let sx = samples.iter().map(|r| r.0.abs()).fold(shift, f64::max);
+                    let sv = samples
+                        .iter()
+                        .map(|r| r.1.abs())
+                        .fold((force.1 / k).abs(), f64::max);
+                    let (xr, vr) = samples[64];
+                    let state = OscillatorState {
+                        position: start.0,
+                        velocity: start.1,
+                    };
+                    let s = Propagator::new(&p, h).step_ramp(state, force.0, force.1);
+                    let rx = (s.position - xr).abs() / sx;
+                    let rv = (s.velocity - vr).abs() / sv;
+                    assert!(
+                        rx <= tol && rv <= tol,
+                        "{kind:?} {p:?} h={h}: {rx:e} {rv:e}"
+                    );
+                    worst = worst.max(rx).max(rv);
+                }
+                h *= 1.31;
+            }
+        }
+        println!("== force ramp, h = 1e-3..3 s: max rel err {worst:.2e}");
+    }
+
+    #[test]
+    fn force_ramp_from_rest_matches_a_40_digit_matrix_exponential() {
+        // x, v after h from rest under F = -3 N/s t: exp(A h) of the state (x, v, F, dF/dt)
+        // with mpmath's expm at 40 digits (`mp.expm`, mp.dps = 40), one case per branch:
+        // the series, the complex closed form, the real divided differences.
+        let (m1, k1) = one_hz();
+        let cases = [
+            (
+                params(m1, k1, 0.5),
+                0.001,
+                -4.999365194544425e-10,
+                -1.4997450974380044e-06,
+            ),
+            (
+                params(m1, k1, 0.5),
+                0.37,
+                -0.01852254844020131,
+                -0.12130680208645418,
+            ),
+            (
+                params(1.0, 1.0, 20.0),
+                0.5,
+                -0.015288415215674615,
+                -0.06688471684246916,
+            ),
+        ];
+        let rest = OscillatorState {
+            position: 0.0,
+            velocity: 0.0,
+        };
+        for (p, h, x, v) in cases {
+            let s = Propagator::new(&p, h).step_ramp(rest, 0.0, -3.0);
+            let (rx, rv) = (
+                (s.position - x).abs() / x.abs(),
+                (s.velocity - v).abs() / v.abs(),
+            );
+            println!("ramp from rest {p:?} h = {h}: rel err x {rx:.1e} v {rv:.1e}");
+            assert!(rx <= 1e-13 && rv <= 1e-13, "{p:?} h={h}: {s:?}");
+        }
+    }
+
+    #[test]
+    fn force_ramp_on_a_free_mass_is_the_cubic() {
+        let p = params(2.0, 0.0, 0.0);
+        let (x0, v0, f0, f1) = (0.3, -1.0, 4.0, 6.0);
+        for &h in &[1e-3, 0.1, 2.0] {
+            let state = OscillatorState {
+                position: x0,
+                velocity: v0,
+            };
+            let s = Propagator::new(&p, h).step_ramp(state, f0, f1);
+            let x = x0 + v0 * h + f0 * h * h / (2.0 * p.mass) + f1 * h.powi(3) / (6.0 * p.mass);
+            let v = v0 + f0 * h / p.mass + f1 * h * h / (2.0 * p.mass);
+            assert!(
+                (s.position - x).abs() <= 1e-14 * x.abs().max(1.0),
+                "{h}: {s:?} {x}"
+            );
+            assert!(
+                (s.velocity - v).abs() <= 1e-14 * v.abs().max(1.0),
+                "{h}: {s:?} {v}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_flat_ramp_is_the_held_step_to_the_bit() {
+        let p = params(0.344, 85.0, 6.0);
+        let state = OscillatorState {
+            position: 0.01,
+            velocity: 0.2,
+        };
+        let propagator = Propagator::new(&p, 0.01);
+        assert_eq!(
+            propagator.step_ramp(state, 1.5, 0.0),
+            propagator.step(state, 1.5)
+        );
     }
 
     #[test]

@@ -31,8 +31,11 @@ pub struct Oscillator {
     pub x0: f64,
     /// Initial velocity v0 (m/s).
     pub v0: f64,
-    /// External force, held constant over each step (N).
+    /// External force at the step's start (N).
     pub force: f64,
+    /// Its slope over the coming step (N/s), from `fmi2SetRealInputDerivatives`; 0 after
+    /// every step, so a master that sets none holds the force.
+    pub force_slope: f64,
     /// Position x (m).
     pub position: f64,
     /// Velocity v (m/s).
@@ -60,6 +63,7 @@ impl Oscillator {
             x0: rest.position,
             v0: rest.velocity,
             force: 0.0,
+            force_slope: 0.0,
             position: rest.position,
             velocity: rest.velocity,
             propagator: None,
@@ -128,7 +132,7 @@ impl Slave for Oscillator {
             stop_time: 10.0,
             step_size: 0.01,
         },
-        can_interpolate_inputs: false,
+        can_interpolate_inputs: true,
         max_output_derivative_order: 2,
         enumeration_types: &[],
     };
@@ -174,7 +178,7 @@ impl Slave for Oscillator {
         .unit("m/s")
         .start(START.v0),
         V::real_input("force", vr::FORCE, |s| s.force, |s, v| s.force = v)
-            .describe("External force, held constant over each communication step")
+            .describe("External force, held over each communication step, or ramped with the slope set by fmi2SetRealInputDerivatives")
             .unit("N")
             .start(START.force),
         V::real_output("x", vr::X, |s| s.position)
@@ -208,10 +212,36 @@ impl Slave for Oscillator {
             Some(cached) if cached.is_for(&parameters, step) => cached,
             _ => *self.propagator.insert(Propagator::new(&parameters, step)),
         };
-        let next = propagator.step(self.state(), self.force);
+        let next = propagator.step_ramp(self.state(), self.force, self.force_slope);
         self.position = next.position;
         self.velocity = next.velocity;
+        // The ramp's end is the force now; the next step holds it unless given a slope.
+        self.force += self.force_slope * step;
+        self.force_slope = 0.0;
         Ok(StepOutcome::Complete)
+    }
+
+    fn set_real_input_derivative(
+        &mut self,
+        vr: u32,
+        order: i32,
+        value: f64,
+    ) -> Result<(), SlaveError> {
+        match (vr, order) {
+            (vr::FORCE, 1) if value.is_finite() => {
+                self.force_slope = value;
+                Ok(())
+            }
+            (vr::FORCE, 1) => Err(SlaveError::new(format!(
+                "the slope of force must be finite, not {value} N/s"
+            ))),
+            (vr::FORCE, _) => Err(SlaveError::new(format!(
+                "force takes a derivative of order 1 (a ramp over the step), not {order}"
+            ))),
+            _ => Err(SlaveError::new(format!(
+                "value reference {vr} is not an input"
+            ))),
+        }
     }
 
     fn real_output_derivative(&self, vr: u32, order: i32) -> Result<f64, SlaveError> {

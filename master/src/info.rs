@@ -166,6 +166,16 @@ pub fn describe_fmu(fmu: &Fmu) -> String {
     text
 }
 
+/// The Gauss-Seidel order by instance name, comma-separated.
+fn order(system: &System) -> String {
+    system
+        .order
+        .iter()
+        .map(|&i| system.instances[i].name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The resolved system: settings, instances with their values, connections, outputs.
 pub fn describe_system(system: &System) -> String {
     let mut text = String::new();
@@ -180,15 +190,30 @@ pub fn describe_system(system: &System) -> String {
         match system.algorithm {
             crate::system::AlgorithmKind::Jacobi =>
                 format!(" (threads: {:?})", system.parallel).to_lowercase(),
-            crate::system::AlgorithmKind::GaussSeidel => format!(
-                " (order: {})",
-                system
-                    .order
-                    .iter()
-                    .map(|&i| system.instances[i].name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+            crate::system::AlgorithmKind::GaussSeidel => format!(" (order: {})", order(system)),
+            crate::system::AlgorithmKind::Implicit => {
+                let settings = system
+                    .implicit
+                    .unwrap_or(crate::system::ImplicitSettings::DEFAULT);
+                format!(
+                    " ({} inside{}, tolerance {:e}, at most {} iterations then {}, {} acceleration with relaxation {}, {} inputs)",
+                    settings.inner.name(),
+                    match settings.inner {
+                        crate::system::InnerScheme::GaussSeidel =>
+                            format!(" in order {}", order(system)),
+                        crate::system::InnerScheme::Jacobi => String::new(),
+                    },
+                    settings.tolerance,
+                    settings.max_iterations,
+                    match settings.on_max_iterations {
+                        crate::system::OnMaxIterations::Error => "an error",
+                        crate::system::OnMaxIterations::Warn => "a warning",
+                    },
+                    settings.acceleration.name(),
+                    settings.acceleration.relaxation(),
+                    settings.waveform.name(),
+                )
+            }
         }
     );
     let _ = writeln!(text, "\nInstances ({}):", system.instances.len());

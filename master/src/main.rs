@@ -97,8 +97,9 @@ enum Command {
         /// file's `min_step`.
         #[arg(long)]
         min_step: Option<f64>,
-        /// Coupling algorithm, overriding the file.
-        #[arg(long, value_parser = ["jacobi", "gauss-seidel"])]
+        /// Coupling algorithm, overriding the file (implicit takes its settings from the
+        /// file's [implicit] table, or their defaults).
+        #[arg(long, value_parser = ["jacobi", "gauss-seidel", "implicit"])]
         algorithm: Option<String>,
         /// Jacobi: step the FMUs one after the other on one thread.
         #[arg(long, conflicts_with = "parallel")]

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use crate::algorithm::NotConverged;
 use crate::execution::Execution;
 use crate::import::FmuError;
 use crate::interrupt::Interrupt;
@@ -61,6 +62,16 @@ pub enum RunError {
         /// The results table.
         csv: PathBuf,
     },
+    /// An implicit step did not converge.
+    #[error("{error} (results up to t = {last_good_time} s are in {})", csv.display())]
+    NotConverged {
+        /// Which step, and by how much.
+        error: NotConverged,
+        /// Time of the last row written (s).
+        last_good_time: f64,
+        /// The results table.
+        csv: PathBuf,
+    },
     /// An FMU failed before the first row was written.
     #[error("{0}")]
     Setup(FmuError),
@@ -105,6 +116,11 @@ pub fn run(system: &System, options: &RunOptions) -> Result<RunSummary, RunError
             json,
         }),
         Err(StopError::Fmu(error)) => Err(RunError::Fmu {
+            error,
+            last_good_time: execution.time(),
+            csv,
+        }),
+        Err(StopError::NotConverged(error)) => Err(RunError::NotConverged {
             error,
             last_good_time: execution.time(),
             csv,

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use fmi2::model_description::BaseType;
 
-use crate::system::{AlgorithmKind, System, Value};
+use crate::system::{System, Value};
 
 /// The annotation type that carries `cosim`'s own settings.
 pub const SETTINGS_ANNOTATION: &str = "org.fmi-cosim.settings";
@@ -138,7 +138,7 @@ fn ssd(system: &System, sources: &[String]) -> String {
     }
     xml.push_str("  </ssd:System>\n");
     xml.push_str(&format!(
-        "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{SETTINGS_ANNOTATION}\">\n        <settings step=\"{:?}\"{} algorithm=\"{}\" order=\"{}\" initial_exchange=\"{}\"/>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n",
+        "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{SETTINGS_ANNOTATION}\">\n        <settings step=\"{:?}\"{} algorithm=\"{}\" order=\"{}\" initial_exchange=\"{}\"/>\n{}      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n",
         system.start_time,
         system.stop_time,
         system.step,
@@ -146,15 +146,35 @@ fn ssd(system: &System, sources: &[String]) -> String {
             .min_step
             .map(|m| format!(" min_step=\"{m:?}\""))
             .unwrap_or_default(),
-        match system.algorithm {
-            AlgorithmKind::Jacobi => "jacobi",
-            AlgorithmKind::GaussSeidel => "gauss-seidel",
-        },
+        system.algorithm.name(),
         escape(&system.order.iter().map(|&i| system.instances[i].name.as_str()).collect::<Vec<_>>().join(" ")),
         system.initial_exchange,
+        system.implicit.as_ref().map(implicit_element).unwrap_or_default(),
     ));
     xml.push_str("</ssd:SystemStructureDescription>\n");
     xml
+}
+
+/// The `<implicit>` element of the settings annotation: every setting of an implicit
+/// system, so a package runs as its TOML file does.
+fn implicit_element(settings: &crate::system::ImplicitSettings) -> String {
+    use crate::system::Acceleration;
+    let acceleration = match settings.acceleration {
+        Acceleration::IqnIls { reuse, filter, .. } => {
+            format!(" reuse=\"{reuse}\" filter=\"{filter:?}\"")
+        }
+        Acceleration::Constant { .. } | Acceleration::Aitken { .. } => String::new(),
+    };
+    format!(
+        "        <implicit inner=\"{}\" tolerance=\"{:?}\" max_iterations=\"{}\" on_max_iterations=\"{}\" acceleration=\"{}\" relaxation=\"{:?}\"{acceleration} waveform=\"{}\"/>\n",
+        settings.inner.name(),
+        settings.tolerance,
+        settings.max_iterations,
+        settings.on_max_iterations.name(),
+        settings.acceleration.name(),
+        settings.acceleration.relaxation(),
+        settings.waveform.name(),
+    )
 }
 
 /// Why an SSP could not be written or read.

@@ -127,8 +127,50 @@ impl Exchange {
         Ok(())
     }
 
+    /// The value references of instance `index`'s connected Real inputs, in the order
+    /// [`Exchange::coupled_reals`] and [`Exchange::write_inputs_with`] use.
+    pub fn real_inputs(&self, index: usize) -> &[u32] {
+        &self.ports[index].real_in.vrs
+    }
+
+    /// The instance that feeds each of instance `index`'s connected Real inputs.
+    pub fn real_input_sources(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
+        self.ports[index].real_in.sources.iter().map(|s| s.instance)
+    }
+
+    /// Instance `index`'s connected Real inputs as the outputs read last give them
+    /// (`gain * output + offset`), into `values`.
+    pub fn coupled_reals(&self, index: usize, values: &mut [f64]) {
+        let lane = &self.ports[index].real_in;
+        for (value, source) in values.iter_mut().zip(&lane.sources) {
+            let raw = self.ports[source.instance].real_out.values[source.slot];
+            *value = source.gain * raw + source.offset;
+        }
+    }
+
     /// Writes instance `index`'s connected inputs from the outputs read last.
     pub fn write_inputs(&mut self, index: usize, instance: &mut Instance) -> Result<(), FmuError> {
+        let mut reals = std::mem::take(&mut self.ports[index].real_in.values);
+        self.coupled_reals(index, &mut reals);
+        self.ports[index].real_in.values = reals;
+        self.write_lanes(index, instance)
+    }
+
+    /// Writes instance `index`'s connected inputs: the Reals from `reals` (in the order of
+    /// [`Exchange::real_inputs`]), the others from the outputs read last.
+    pub fn write_inputs_with(
+        &mut self,
+        index: usize,
+        instance: &mut Instance,
+        reals: &[f64],
+    ) -> Result<(), FmuError> {
+        self.ports[index].real_in.values.copy_from_slice(reals);
+        self.write_lanes(index, instance)
+    }
+
+    /// Sets instance `index`'s Real inputs to their lane's values, and its other inputs
+    /// from the outputs read last.
+    fn write_lanes(&mut self, index: usize, instance: &mut Instance) -> Result<(), FmuError> {
         let (before, rest) = self.ports.split_at_mut(index);
         let (this, after) = rest.split_first_mut().expect("index in range");
         let source_ports = |i: usize| -> &Ports {
@@ -140,19 +182,11 @@ impl Exchange {
                 }
             }
         };
-        // An instance may feed itself; read those values from `this` first.
-        let real = &mut this.real_in;
-        for (value, source) in real.values.iter_mut().zip(&real.sources) {
-            let raw = if source.instance == index {
-                this.real_out.values[source.slot]
-            } else {
-                source_ports(source.instance).real_out.values[source.slot]
-            };
-            *value = source.gain * raw + source.offset;
-        }
+        let real = &this.real_in;
         if !real.vrs.is_empty() {
             instance.set_real(&real.vrs, &real.values)?;
         }
+        // An instance may feed itself; read those values from `this` first.
         let integer = &mut this.integer_in;
         for (value, source) in integer.values.iter_mut().zip(&integer.sources) {
             *value = if source.instance == index {

@@ -3,8 +3,10 @@
 
 use std::sync::Mutex;
 
-use super::{CouplingAlgorithm, Exchange, StepOutcome, first_termination, lock, write_all_inputs};
-use crate::import::{FmuError, Instance};
+use super::{
+    CouplingAlgorithm, Exchange, StepError, StepOutcome, first_termination, lock, write_all_inputs,
+};
+use crate::import::Instance;
 
 /// Gauss-Seidel in a fixed order of instance indices.
 pub struct GaussSeidel {
@@ -29,7 +31,7 @@ impl CouplingAlgorithm for GaussSeidel {
         exchange: &mut Exchange,
         time: f64,
         step: f64,
-    ) -> Result<StepOutcome, FmuError> {
+    ) -> Result<StepOutcome, StepError> {
         let mut outcome = StepOutcome::Complete;
         for (position, &index) in self.order.iter().enumerate() {
             let mut instance = lock(&instances[index]);

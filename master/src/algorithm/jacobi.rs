@@ -4,9 +4,10 @@
 use std::sync::Mutex;
 
 use super::{
-    CouplingAlgorithm, Exchange, StepOutcome, StepPool, first_termination, lock, write_all_inputs,
+    CouplingAlgorithm, Exchange, StepError, StepOutcome, StepPool, first_termination, lock,
+    write_all_inputs,
 };
-use crate::import::{FmuError, Instance};
+use crate::import::Instance;
 
 /// Jacobi, stepping the FMUs one after the other on the calling thread.
 #[derive(Default)]
@@ -23,7 +24,7 @@ impl CouplingAlgorithm for Jacobi {
         exchange: &mut Exchange,
         time: f64,
         step: f64,
-    ) -> Result<StepOutcome, FmuError> {
+    ) -> Result<StepOutcome, StepError> {
         let mut outcome = StepOutcome::Complete;
         for (index, instance) in instances.iter().enumerate() {
             let mut instance = lock(instance);
@@ -63,7 +64,7 @@ impl CouplingAlgorithm for ParallelJacobi<'_> {
         exchange: &mut Exchange,
         time: f64,
         step: f64,
-    ) -> Result<StepOutcome, FmuError> {
+    ) -> Result<StepOutcome, StepError> {
         let outcome = self.pool.step_all(instances, time, step)?;
         for (index, instance) in instances.iter().enumerate() {
             exchange.read_outputs(index, &lock(instance))?;

@@ -1,4 +1,5 @@
-//! Coupling algorithms behind one trait, so the iterative schemes that come later slot in.
+//! Coupling algorithms behind one trait: explicit Jacobi and Gauss-Seidel, and the
+//! implicit scheme that iterates each step to a fixed point ([`implicit`]).
 //!
 //! Every algorithm gets the instances with their inputs set for the communication point
 //! `time` and must leave them stepped to `time + step`, with every connected input set from
@@ -8,6 +9,7 @@
 
 mod exchange;
 mod gauss_seidel;
+pub mod implicit;
 mod jacobi;
 mod pool;
 
@@ -15,6 +17,7 @@ use std::sync::Mutex;
 
 pub use exchange::Exchange;
 pub use gauss_seidel::GaussSeidel;
+pub use implicit::{Implicit, ImplicitStatistics, NotConverged};
 pub use jacobi::{Jacobi, ParallelJacobi};
 pub use pool::StepPool;
 
@@ -34,6 +37,17 @@ pub enum StepOutcome {
     },
 }
 
+/// Why a communication step failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StepError {
+    /// An FMU call failed.
+    #[error(transparent)]
+    Fmu(#[from] FmuError),
+    /// An implicit step did not converge in its iterations.
+    #[error(transparent)]
+    NotConverged(#[from] NotConverged),
+}
+
 /// A fixed-step coupling scheme.
 pub trait CouplingAlgorithm {
     /// Name for reports.
@@ -46,7 +60,7 @@ pub trait CouplingAlgorithm {
         exchange: &mut Exchange,
         time: f64,
         step: f64,
-    ) -> Result<StepOutcome, FmuError>;
+    ) -> Result<StepOutcome, StepError>;
 }
 
 /// Locks an instance. Instances are locked by one thread at a time by construction, so a

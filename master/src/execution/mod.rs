@@ -18,7 +18,9 @@ use fmi2::ffi::fmi2Status;
 pub use schedule::THREADS_PAY_OFF;
 pub use setup::initialize;
 
-use crate::algorithm::{CouplingAlgorithm, Exchange, StepOutcome, lock};
+use crate::algorithm::{
+    CouplingAlgorithm, Exchange, ImplicitStatistics, StepError, StepOutcome, lock,
+};
 use crate::communication::{CommunicationPoints, communication_points};
 use crate::import::{FmuError, Instance};
 use crate::interrupt::Interrupt;
@@ -53,6 +55,8 @@ struct Stepper<'s> {
     interrupt: Interrupt,
     /// The steps an FMU discarded and the master took again in halves.
     retries: Vec<Retry>,
+    /// An implicit run's iterations, once it stopped.
+    implicit: Option<ImplicitStatistics>,
 }
 
 impl<'s> Execution<'s> {
@@ -72,6 +76,7 @@ impl<'s> Execution<'s> {
                 threads: false,
                 interrupt: Interrupt::never(),
                 retries: Vec::new(),
+                implicit: None,
             },
         })
     }
@@ -108,10 +113,12 @@ impl<'s> Execution<'s> {
             threads: self.stepper.threads,
             timings: &timings,
             retries: &self.stepper.retries,
+            implicit: self.stepper.implicit.as_ref(),
         })?;
         let failed = match result {
             Ok(_) => None,
             Err(StopError::Fmu(error)) => Some(error.instance.as_str()),
+            Err(StopError::NotConverged(_)) => None,
             Err(StopError::Write(_)) => return Ok(timings),
         };
         for instance in &self.instances {
@@ -217,12 +224,14 @@ impl Stepper<'_> {
         time: f64,
         step: f64,
         min_step: f64,
-    ) -> Result<StepOutcome, FmuError> {
+    ) -> Result<StepOutcome, StepError> {
         for instance in instances {
             lock(instance).save_state()?;
         }
         let error = match algorithm.step(instances, &mut self.exchange, time, step) {
-            Err(error) if error.function == "fmi2DoStep" && error.status == fmi2Status::DISCARD => {
+            Err(StepError::Fmu(error))
+                if error.function == "fmi2DoStep" && error.status == fmi2Status::DISCARD =>
+            {
                 error
             }
             other => return other,
@@ -235,7 +244,8 @@ impl Stepper<'_> {
                     error.message.as_deref().unwrap_or("the step was discarded")
                 )),
                 ..error
-            });
+            }
+            .into());
         }
         log::info!(
             "instance \"{}\" discarded the step from t = {time} s by {step} s: taking it in halves",

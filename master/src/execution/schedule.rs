@@ -1,5 +1,5 @@
-//! Which algorithm steps a run: Gauss-Seidel in the system's order, or Jacobi on one thread
-//! or on one thread per FMU (the same bits either way). With `parallel = "auto"`, Jacobi
+//! Which algorithm steps a run: Gauss-Seidel in the system's order, Jacobi on one thread
+//! or on one thread per FMU (the same bits either way), or the implicit scheme. With `parallel = "auto"`, Jacobi
 //! takes its first steps on one thread to time the FMUs, then continues on threads only if
 //! a step is long enough to pay for the hand-offs.
 
@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use std::time::Duration;
 
 use super::Stepper;
-use crate::algorithm::{GaussSeidel, Jacobi, ParallelJacobi, StepPool, lock};
+use crate::algorithm::{GaussSeidel, Implicit, Jacobi, ParallelJacobi, StepPool, lock};
 use crate::import::Instance;
 use crate::observer::{Observer, Outcome, StopError};
 use crate::system::{AlgorithmKind, Threads};
@@ -31,6 +31,16 @@ pub(super) fn run_to_end(
         AlgorithmKind::GaussSeidel => {
             let mut algorithm = GaussSeidel::new(system.order.clone());
             stepper.advance(instances, &mut algorithm, observer, u64::MAX)?
+        }
+        AlgorithmKind::Implicit => {
+            let settings = system
+                .implicit
+                .unwrap_or(crate::system::ImplicitSettings::DEFAULT);
+            let mut algorithm = Implicit::new(system, settings, &stepper.exchange);
+            let result = stepper.advance(instances, &mut algorithm, observer, u64::MAX);
+            // Kept however the run ended, for run.json.
+            stepper.implicit = Some(algorithm.statistics().clone());
+            result?
         }
         AlgorithmKind::Jacobi => {
             let threads = match system.parallel {

@@ -212,6 +212,31 @@ impl Instance {
         self.check("fmi2SetReal", status)
     }
 
+    /// `fmi2SetRealInputDerivatives` of order 1: the slopes `values` (input unit per s) of
+    /// the inputs `vrs` over the coming step; same lengths. `orders` is scratch space the
+    /// call fills with 1s (kept by the caller so the per-step path allocates nothing).
+    pub fn set_real_input_slopes(
+        &mut self,
+        vrs: &[u32],
+        values: &[f64],
+        orders: &mut Vec<i32>,
+    ) -> Result<(), FmuError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        orders.clear();
+        orders.resize(vrs.len(), 1);
+        // SAFETY: the three arrays hold `vrs.len()` elements.
+        let status = unsafe {
+            (self.api.fmi2SetRealInputDerivatives)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        };
+        self.check("fmi2SetRealInputDerivatives", status)
+    }
+
     /// `fmi2GetReal` into `values` (same length as `vrs`).
     pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmuError> {
         debug_assert_eq!(vrs.len(), values.len());

@@ -5,6 +5,7 @@
 //! ([`Overrides`]) on top.
 
 mod connections;
+mod implicit;
 mod loops;
 mod resolve;
 pub mod signals;

@@ -47,13 +47,6 @@ impl Resolver<'_> {
         }
         let instances = self.instances(&parsed.instances, &overrides.parameters)?;
         let connections = resolve_connections(&instances, &parsed.connections)?;
-        if let Some(cycle) = super::loops::find_loop(&instances, &connections) {
-            log::warn!(
-                "{}: algebraic loop through direct feedthrough: {}; Jacobi and Gauss-Seidel break it with the values of the previous communication point",
-                self.file.display(),
-                cycle.join(" -> ")
-            );
-        }
         let signals = self.signals(&instances, &connections, &parsed.inputs)?;
         let outputs = match &parsed.outputs {
             Some(names) => names
@@ -77,7 +70,24 @@ impl Resolver<'_> {
             (None, Some(text)) => text.parse()?,
             (None, None) => AlgorithmKind::Jacobi,
         };
+        if algorithm != AlgorithmKind::Implicit {
+            if let Some(cycle) = super::loops::find_loop(&instances, &connections) {
+                log::warn!(
+                    "{}: algebraic loop through direct feedthrough: {}; Jacobi and Gauss-Seidel break it with the values of the previous communication point (algorithm = \"implicit\" iterates it to a solution)",
+                    self.file.display(),
+                    cycle.join(" -> ")
+                );
+            }
+        }
         let parallel = threads(overrides.threads, parsed.parallel.as_ref())?;
+        let initial_exchange = parsed.initial_exchange.unwrap_or(true);
+        let implicit = super::implicit::resolve_implicit(
+            algorithm,
+            overrides.algorithm.is_some(),
+            parsed.implicit.as_ref(),
+            &instances,
+            initial_exchange,
+        )?;
         Ok(System {
             file: self.file.to_path_buf(),
             start_time: timing.start_time,
@@ -85,13 +95,14 @@ impl Resolver<'_> {
             step: timing.step,
             min_step,
             algorithm,
+            implicit,
             parallel,
             order,
             instances,
             connections,
             outputs,
             signals,
-            initial_exchange: parsed.initial_exchange.unwrap_or(true),
+            initial_exchange,
             package: None,
         })
     }

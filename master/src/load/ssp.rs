@@ -142,6 +142,32 @@ struct SscAnnotation {
     kind: String,
     #[serde(rename = "settings", default)]
     settings: Option<CosimSettings>,
+    #[serde(rename = "implicit", default)]
+    implicit: Option<ImplicitSettings>,
+}
+
+/// The `<implicit>` element: the `[implicit]` table's keys as attributes, passed on as
+/// text for the TOML loader to check.
+#[derive(Debug, Deserialize)]
+struct ImplicitSettings {
+    #[serde(rename = "@inner", default)]
+    inner: Option<String>,
+    #[serde(rename = "@tolerance", default)]
+    tolerance: Option<f64>,
+    #[serde(rename = "@max_iterations", default)]
+    max_iterations: Option<i64>,
+    #[serde(rename = "@on_max_iterations", default)]
+    on_max_iterations: Option<String>,
+    #[serde(rename = "@acceleration", default)]
+    acceleration: Option<String>,
+    #[serde(rename = "@relaxation", default)]
+    relaxation: Option<f64>,
+    #[serde(rename = "@reuse", default)]
+    reuse: Option<i64>,
+    #[serde(rename = "@filter", default)]
+    filter: Option<f64>,
+    #[serde(rename = "@waveform", default)]
+    waveform: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -171,10 +197,10 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
     let float = |value: f64| toml::Value::Float(value).to_string();
     let mut out = String::new();
     let experiment = ssd.experiment.as_ref();
-    let settings = experiment
+    let annotation = experiment
         .and_then(|e| e.annotations.as_ref())
-        .and_then(|a| a.annotations.iter().find(|a| a.kind == SETTINGS_ANNOTATION))
-        .and_then(|a| a.settings.as_ref());
+        .and_then(|a| a.annotations.iter().find(|a| a.kind == SETTINGS_ANNOTATION));
+    let settings = annotation.and_then(|a| a.settings.as_ref());
     if let Some(start) = experiment.and_then(|e| e.start_time) {
         out += &format!("start_time = {}\n", float(start));
     }
@@ -197,6 +223,39 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
         }
         if let Some(exchange) = settings.initial_exchange {
             out += &format!("initial_exchange = {exchange}\n");
+        }
+    }
+    if let Some(implicit) = annotation.and_then(|a| a.implicit.as_ref()) {
+        out += "\n[implicit]\n";
+        let texts = [
+            ("inner", &implicit.inner),
+            ("on_max_iterations", &implicit.on_max_iterations),
+            ("acceleration", &implicit.acceleration),
+            ("waveform", &implicit.waveform),
+        ];
+        for (key, value) in texts {
+            if let Some(value) = value {
+                out += &format!("{key} = {}\n", quote(value));
+            }
+        }
+        let floats = [
+            ("tolerance", implicit.tolerance),
+            ("relaxation", implicit.relaxation),
+            ("filter", implicit.filter),
+        ];
+        for (key, value) in floats {
+            if let Some(value) = value {
+                out += &format!("{key} = {}\n", float(value));
+            }
+        }
+        let integers = [
+            ("max_iterations", implicit.max_iterations),
+            ("reuse", implicit.reuse),
+        ];
+        for (key, value) in integers {
+            if let Some(value) = value {
+                out += &format!("{key} = {value}\n");
+            }
         }
     }
     for component in ssd.system.elements.iter().flat_map(|e| &e.components) {

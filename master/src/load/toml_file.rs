@@ -4,12 +4,23 @@
 //! stop_time = 10.0          # s (required here or with --stop-time)
 //! step = 0.01               # s, communication step (required here or with --step)
 //! start_time = 0.0          # s (default 0)
-//! algorithm = "jacobi"      # or "gauss-seidel" (default jacobi)
+//! algorithm = "jacobi"      # "gauss-seidel" or "implicit" (default jacobi)
 //! parallel = "auto"         # Jacobi: one thread per FMU: true, false, or "auto" (default:
 //!                           # threads when an FMU step takes long enough to pay for them)
 //! order = ["mass1", "mass2"]  # Gauss-Seidel order (default: the order below)
 //! outputs = ["mass1.x"]     # recorded variables (default: every connected variable and
 //!                           # every output)
+//!
+//! [implicit]              # with algorithm = "implicit"; every key optional
+//! inner = "gauss-seidel"    # or "jacobi": how FMUs step inside an iteration
+//! tolerance = 1e-6          # relative change of every coupled input at convergence
+//! max_iterations = 50       # per step
+//! on_max_iterations = "error"  # or "warn": accept the last iterate
+//! acceleration = "iqn-ils"  # "constant", "aitken" or "iqn-ils"
+//! relaxation = 0.1          # constant: the factor; aitken, iqn-ils: the first one
+//! reuse = 10                # iqn-ils: earlier steps whose differences are kept
+//! filter = 1e-2             # iqn-ils: QR2 filter limit
+//! waveform = "linear"       # or "hold": inputs over the step
 //!
 //! [[instance]]
 //! name = "mass1"
@@ -51,6 +62,8 @@ pub(super) struct SystemFile {
     pub order: Option<Vec<String>>,
     /// Recorded variables, `instance.variable`.
     pub outputs: Option<Vec<String>>,
+    /// The `[implicit]` table.
+    pub implicit: Option<ImplicitFile>,
     /// `[[instance]]` tables.
     #[serde(default, rename = "instance")]
     pub instances: Vec<InstanceFile>,
@@ -95,4 +108,29 @@ pub(super) struct ConnectionFile {
     pub gain: Option<f64>,
     /// Offset (Real only).
     pub offset: Option<f64>,
+}
+
+/// The `[implicit]` table: the settings of `algorithm = "implicit"`, each defaulted from
+/// [`crate::system::ImplicitSettings::DEFAULT`] when absent.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ImplicitFile {
+    /// `jacobi` or `gauss-seidel`.
+    pub inner: Option<String>,
+    /// Relative residual at convergence.
+    pub tolerance: Option<f64>,
+    /// Iterations per step at most.
+    pub max_iterations: Option<i64>,
+    /// `error` or `warn`.
+    pub on_max_iterations: Option<String>,
+    /// `constant`, `aitken` or `iqn-ils`.
+    pub acceleration: Option<String>,
+    /// The (first) relaxation factor.
+    pub relaxation: Option<f64>,
+    /// IQN-ILS: reused steps.
+    pub reuse: Option<i64>,
+    /// IQN-ILS: QR2 filter limit.
+    pub filter: Option<f64>,
+    /// `hold` or `linear`.
+    pub waveform: Option<String>,
 }

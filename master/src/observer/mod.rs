@@ -16,6 +16,7 @@ pub mod record;
 use std::sync::Mutex;
 use std::time::Duration;
 
+use crate::algorithm::{ImplicitStatistics, NotConverged, StepError};
 use crate::import::{FmuError, Instance};
 use crate::results::WriteError;
 
@@ -46,9 +47,21 @@ pub enum StopError {
     /// An FMU call failed.
     #[error(transparent)]
     Fmu(#[from] FmuError),
+    /// An implicit step did not converge.
+    #[error(transparent)]
+    NotConverged(#[from] NotConverged),
     /// A results file could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+}
+
+impl From<StepError> for StopError {
+    fn from(error: StepError) -> Self {
+        match error {
+            StepError::Fmu(error) => StopError::Fmu(error),
+            StepError::NotConverged(error) => StopError::NotConverged(error),
+        }
+    }
 }
 
 /// Time inside `fmi2DoStep` for one instance.
@@ -99,6 +112,8 @@ pub struct Report<'a> {
     /// The steps retried in halves, in order (a halved step that was discarded again is
     /// listed again).
     pub retries: &'a [Retry],
+    /// An implicit run's iterations.
+    pub implicit: Option<&'a ImplicitStatistics>,
 }
 
 /// Something that follows a run. Every hook does nothing unless implemented; an error from
@@ -220,6 +235,7 @@ mod tests {
             threads: false,
             timings: &[],
             retries: &[],
+            implicit: None,
         };
         let error = observers.finished(&report).unwrap_err();
         assert_eq!(error.path, PathBuf::from("second"));

@@ -9,6 +9,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::{Observer, Outcome, Report, Retry};
+use crate::algorithm::implicit::ImplicitRecord;
 use crate::import::FmuError;
 use crate::results::{JSON_FILE, WriteError, write_json};
 use crate::system::{AlgorithmKind, System};
@@ -63,6 +64,7 @@ impl<'a> RunRecord<'a> {
                     .collect()
             }),
             retried_steps: run.map_or(&[], |r| r.retries),
+            implicit: run.and_then(|r| r.implicit).map(|i| i.record()),
         };
         // Through a JSON value, whose objects keep their keys sorted, as the record always
         // has (the system's fields included).
@@ -118,6 +120,9 @@ struct Record<'a> {
     /// The steps an FMU discarded and the master took again in halves.
     #[serde(skip_serializing_if = "<[Retry]>::is_empty")]
     retried_steps: &'a [Retry],
+    /// An implicit run's iterations per step and final residuals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    implicit: Option<ImplicitRecord<'a>>,
 }
 
 /// `outcome` of `run.json`.

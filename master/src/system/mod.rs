@@ -6,6 +6,7 @@
 //! input signals) and goes to the execution ([`crate::execution`]) and the SSP export
 //! ([`crate::ssp`]); it depends on neither.
 
+mod implicit;
 mod signal;
 
 use std::path::PathBuf;
@@ -15,6 +16,7 @@ use fmi2::model_description::{BaseType, Variability};
 use serde::{Deserialize, Serialize};
 
 use crate::import::Fmu;
+pub use implicit::{Acceleration, ImplicitSettings, InnerScheme, OnMaxIterations, Waveform};
 pub use signal::InputSignal;
 
 /// The coupling scheme.
@@ -25,6 +27,9 @@ pub enum AlgorithmKind {
     Jacobi,
     /// FMUs step in order, each with the freshest outputs.
     GaussSeidel,
+    /// Every step is iterated to a fixed point of the coupled inputs, rolling the FMUs back
+    /// between iterations ([`ImplicitSettings`]).
+    Implicit,
 }
 
 impl std::str::FromStr for AlgorithmKind {
@@ -33,9 +38,21 @@ impl std::str::FromStr for AlgorithmKind {
         match text {
             "jacobi" => Ok(AlgorithmKind::Jacobi),
             "gauss-seidel" => Ok(AlgorithmKind::GaussSeidel),
+            "implicit" => Ok(AlgorithmKind::Implicit),
             other => Err(format!(
-                "unknown algorithm \"{other}\" (use jacobi or gauss-seidel)"
+                "unknown algorithm \"{other}\" (use jacobi, gauss-seidel or implicit)"
             )),
+        }
+    }
+}
+
+impl AlgorithmKind {
+    /// The name as the system file spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            AlgorithmKind::Jacobi => "jacobi",
+            AlgorithmKind::GaussSeidel => "gauss-seidel",
+            AlgorithmKind::Implicit => "implicit",
         }
     }
 }
@@ -144,9 +161,12 @@ pub struct System {
     pub min_step: Option<f64>,
     /// Coupling scheme.
     pub algorithm: AlgorithmKind,
+    /// With `algorithm = "implicit"`, its settings (none otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub implicit: Option<ImplicitSettings>,
     /// Jacobi: whether FMUs step on their own threads.
     pub parallel: Threads,
-    /// Gauss-Seidel order, as indices into `instances`.
+    /// Gauss-Seidel order (also inside implicit steps), as indices into `instances`.
     #[serde(skip)]
     pub order: Vec<usize>,
     /// The instances.
