@@ -149,7 +149,8 @@ fn ssd(system: &System, sources: &[String]) -> String {
         system.algorithm.name(),
         escape(&system.order.iter().map(|&i| system.instances[i].name.as_str()).collect::<Vec<_>>().join(" ")),
         system.initial_exchange,
-        system.implicit.as_ref().map(implicit_element).unwrap_or_default(),
+        system.implicit.as_ref().map(implicit_element).unwrap_or_default()
+            + &multi_rate_elements(system),
     ));
     xml.push_str("</ssd:SystemStructureDescription>\n");
     xml
@@ -175,6 +176,26 @@ fn implicit_element(settings: &crate::system::ImplicitSettings) -> String {
         settings.acceleration.relaxation(),
         settings.waveform.name(),
     )
+}
+
+/// The `<multi_rate>` element of the settings annotation: what faster instances read, and
+/// each slower instance's own step.
+fn multi_rate_elements(system: &System) -> String {
+    let Some(slow_outputs) = system.slow_outputs else {
+        return String::new();
+    };
+    let mut xml = format!(
+        "        <multi_rate slow_outputs=\"{}\">\n",
+        slow_outputs.name()
+    );
+    for instance in system.instances.iter().filter(|i| i.step_ratio > 1) {
+        xml += &format!(
+            "          <instance name=\"{}\" step=\"{:?}\"/>\n",
+            escape(&instance.name),
+            instance.step_ratio as f64 * system.step
+        );
+    }
+    xml + "        </multi_rate>\n"
 }
 
 /// Why an SSP could not be written or read.

@@ -9,8 +9,7 @@
 
 mod common;
 
-use common::{cosim, repack, rows, stderr, write_system};
-use nalgebra::{Matrix4, Vector4};
+use common::{TwoMasses, cosim, repack, rows, stderr, write_system};
 
 const M1: f64 = 1.0;
 const M2: f64 = 2.0;
@@ -54,22 +53,19 @@ gain = {kc:?}
     )
 }
 
-/// x1, x2 at `t` of the undivided pair, by matrix exponential.
-fn exact(kc: f64, t: f64) -> (f64, f64) {
-    #[rustfmt::skip]
-    let a = Matrix4::new(
-        0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-        -(K1 + kc) / M1, kc / M1, 0.0, 0.0,
-        kc / M2, -(K2 + kc) / M2, 0.0, 0.0,
-    );
-    // exp(a t) as (exp(a t / 2^12))^(2^12): keeps the argument small for the Pade step.
-    let mut phi = (a * (t / 4096.0)).exp();
-    for _ in 0..12 {
-        phi = phi * phi;
+/// The undivided pair with the coupling spring `kc` (N/m).
+fn pair(kc: f64) -> TwoMasses {
+    TwoMasses {
+        masses: (M1, M2),
+        springs: (K1, K2),
+        coupling: kc,
+        dampers: (0.0, 0.0),
     }
-    let y = phi * Vector4::new(1.0, 0.0, 0.0, 0.0);
-    (y[0], y[1])
+}
+
+/// x1, x2 at `t` of the undivided pair.
+fn exact(kc: f64, t: f64) -> (f64, f64) {
+    pair(kc).exact(t)
 }
 
 /// A run of `text` with `args`: its table (time, x1, x2) and run.json.

@@ -141,11 +141,27 @@ impl Exchange {
     /// Instance `index`'s connected Real inputs as the outputs read last give them
     /// (`gain * output + offset`), into `values`.
     pub fn coupled_reals(&self, index: usize, values: &mut [f64]) {
+        self.coupled_reals_by(index, values, |_, _, raw| raw);
+    }
+
+    /// As [`Exchange::coupled_reals`], with each output first passed through
+    /// `output(source instance, slot in its Real outputs, value read last)`.
+    pub fn coupled_reals_by(
+        &self,
+        index: usize,
+        values: &mut [f64],
+        output: impl Fn(usize, usize, f64) -> f64,
+    ) {
         let lane = &self.ports[index].real_in;
         for (value, source) in values.iter_mut().zip(&lane.sources) {
             let raw = self.ports[source.instance].real_out.values[source.slot];
-            *value = source.gain * raw + source.offset;
+            *value = source.gain * output(source.instance, source.slot, raw) + source.offset;
         }
+    }
+
+    /// Instance `index`'s connected Real outputs as read last.
+    pub fn real_outputs(&self, index: usize) -> &[f64] {
+        &self.ports[index].real_out.values
     }
 
     /// Writes instance `index`'s connected inputs from the outputs read last.

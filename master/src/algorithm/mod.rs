@@ -11,6 +11,7 @@ mod exchange;
 mod gauss_seidel;
 pub mod implicit;
 mod jacobi;
+mod multi_rate;
 mod pool;
 
 use std::sync::Mutex;
@@ -19,6 +20,7 @@ pub use exchange::Exchange;
 pub use gauss_seidel::GaussSeidel;
 pub use implicit::{Implicit, ImplicitStatistics, NotConverged};
 pub use jacobi::{Jacobi, ParallelJacobi};
+pub use multi_rate::MultiRate;
 pub use pool::StepPool;
 
 use crate::import::{FmuError, Instance, StepResult};

@@ -193,7 +193,7 @@ impl Stepper<'_> {
             self.steps += 1;
             match outcome {
                 StepOutcome::Complete => {
-                    signals::apply_all(&self.system.signals, time + step, instances)?;
+                    signals::apply_due(self.system, time + step, instances)?;
                     observer.step_completed(&self.point(time + step, instances))?;
                     self.time = time + step;
                 }
@@ -267,7 +267,7 @@ impl Stepper<'_> {
         if first != StepOutcome::Complete {
             return Ok(first);
         }
-        signals::apply_all(&self.system.signals, time + half, instances)?;
+        signals::apply_due(self.system, time + half, instances)?;
         self.retrying(instances, algorithm, time + half, step - half, min_step)
     }
 }

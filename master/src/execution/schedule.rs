@@ -1,5 +1,6 @@
 //! Which algorithm steps a run: Gauss-Seidel in the system's order, Jacobi on one thread
-//! or on one thread per FMU (the same bits either way), or the implicit scheme. With `parallel = "auto"`, Jacobi
+//! or on one thread per FMU (the same bits either way), the implicit scheme, or either
+//! explicit scheme multi-rate. With `parallel = "auto"`, Jacobi
 //! takes its first steps on one thread to time the FMUs, then continues on threads only if
 //! a step is long enough to pay for the hand-offs.
 
@@ -7,7 +8,7 @@ use std::sync::Mutex;
 use std::time::Duration;
 
 use super::Stepper;
-use crate::algorithm::{GaussSeidel, Implicit, Jacobi, ParallelJacobi, StepPool, lock};
+use crate::algorithm::{GaussSeidel, Implicit, Jacobi, MultiRate, ParallelJacobi, StepPool, lock};
 use crate::import::Instance;
 use crate::observer::{Observer, Outcome, StopError};
 use crate::system::{AlgorithmKind, Threads};
@@ -27,6 +28,13 @@ pub(super) fn run_to_end(
     observer: &mut dyn Observer,
 ) -> Result<Outcome, StopError> {
     let system = stepper.system;
+    if system.is_multi_rate() {
+        // Checked when the system was read: multi-rate runs are explicit.
+        let gauss_seidel = system.algorithm == AlgorithmKind::GaussSeidel;
+        let mut algorithm = MultiRate::new(system, gauss_seidel);
+        let outcome = stepper.advance(instances, &mut algorithm, observer, u64::MAX)?;
+        return Ok(outcome.unwrap_or(Outcome::Completed));
+    }
     let outcome = match system.algorithm {
         AlgorithmKind::GaussSeidel => {
             let mut algorithm = GaussSeidel::new(system.order.clone());

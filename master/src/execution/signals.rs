@@ -6,15 +6,22 @@ use fmi2::model_description::BaseType;
 
 use crate::algorithm::lock;
 use crate::import::{FmuError, Instance};
-use crate::system::InputSignal;
+use crate::system::{InputSignal, System};
 
-/// Sets every input of `signals` to its value at `time` (s).
-pub fn apply_all(
-    signals: &[InputSignal],
+/// Sets every input the system's signals drive to its value at the communication point
+/// `time` (s), except on instances inside one of their longer steps (multi-rate), whose
+/// inputs hold from the start of that step.
+pub fn apply_due(
+    system: &System,
     time: f64,
     instances: &[Mutex<Instance>],
 ) -> Result<(), FmuError> {
-    for signal in signals {
+    let point = ((time - system.start_time) / system.step).round() as u64;
+    for signal in &system.signals {
+        let ratio = system.instances[signal.variable.instance].step_ratio;
+        if point % ratio != 0 {
+            continue;
+        }
         apply(
             signal,
             time,

@@ -7,6 +7,7 @@
 mod connections;
 mod implicit;
 mod loops;
+mod multi_rate;
 mod resolve;
 pub mod signals;
 pub mod ssp;

@@ -45,7 +45,7 @@ impl Resolver<'_> {
         if parsed.instances.is_empty() {
             return Err("no [[instance]]: a system needs at least one FMU".into());
         }
-        let instances = self.instances(&parsed.instances, &overrides.parameters)?;
+        let mut instances = self.instances(&parsed.instances, &overrides.parameters)?;
         let connections = resolve_connections(&instances, &parsed.connections)?;
         let signals = self.signals(&instances, &connections, &parsed.inputs)?;
         let outputs = match &parsed.outputs {
@@ -81,6 +81,14 @@ impl Resolver<'_> {
         }
         let parallel = threads(overrides.threads, parsed.parallel.as_ref())?;
         let initial_exchange = parsed.initial_exchange.unwrap_or(true);
+        let slow_outputs = super::multi_rate::resolve_multi_rate(
+            &mut instances,
+            &parsed,
+            timing.start_time,
+            timing.stop_time,
+            timing.step,
+            (algorithm, min_step.is_some()),
+        )?;
         let implicit = super::implicit::resolve_implicit(
             algorithm,
             overrides.algorithm.is_some(),
@@ -96,6 +104,7 @@ impl Resolver<'_> {
             min_step,
             algorithm,
             implicit,
+            slow_outputs,
             parallel,
             order,
             instances,
@@ -132,6 +141,7 @@ impl Resolver<'_> {
                 fmu_path,
                 fmu,
                 start_values: Vec::new(),
+                step_ratio: 1,
             };
             let set_here = overrides
                 .iter()

@@ -144,6 +144,26 @@ struct SscAnnotation {
     settings: Option<CosimSettings>,
     #[serde(rename = "implicit", default)]
     implicit: Option<ImplicitSettings>,
+    #[serde(rename = "multi_rate", default)]
+    multi_rate: Option<MultiRateSettings>,
+}
+
+/// The `<multi_rate>` element: `slow_outputs` and the instances on their own steps.
+#[derive(Debug, Deserialize)]
+struct MultiRateSettings {
+    #[serde(rename = "@slow_outputs", default)]
+    slow_outputs: Option<String>,
+    #[serde(rename = "instance", default)]
+    instances: Vec<InstanceStep>,
+}
+
+/// One `<instance name=".." step=".."/>` of `<multi_rate>`.
+#[derive(Debug, Deserialize)]
+struct InstanceStep {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@step")]
+    step: f64,
 }
 
 /// The `<implicit>` element: the `[implicit]` table's keys as attributes, passed on as
@@ -225,6 +245,10 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
             out += &format!("initial_exchange = {exchange}\n");
         }
     }
+    let multi_rate = annotation.and_then(|a| a.multi_rate.as_ref());
+    if let Some(slow_outputs) = multi_rate.and_then(|m| m.slow_outputs.as_ref()) {
+        out += &format!("slow_outputs = {}\n", quote(slow_outputs));
+    }
     if let Some(implicit) = annotation.and_then(|a| a.implicit.as_ref()) {
         out += "\n[implicit]\n";
         let texts = [
@@ -271,6 +295,13 @@ pub fn system_toml(dir: &Path, package: &Path) -> Result<String, String> {
             quote(&component.name),
             quote(&dir.join(source).to_string_lossy())
         );
+        let own_step = multi_rate
+            .iter()
+            .flat_map(|m| &m.instances)
+            .find(|i| i.name == component.name);
+        if let Some(own) = own_step {
+            out += &format!("step = {}\n", float(own.step));
+        }
         let mut parameters = Vec::new();
         for set in component
             .bindings

@@ -22,10 +22,14 @@
 //! filter = 1e-2             # iqn-ils: QR2 filter limit
 //! waveform = "linear"       # or "hold": inputs over the step
 //!
+//! slow_outputs = "hold"     # multi-rate: what faster instances read of a slower one's
+//!                           # outputs inside its step, "hold" or "extrapolate"
+//!
 //! [[instance]]
 //! name = "mass1"
 //! fmu = "../target/fmu/Oscillator.fmu"   # relative to this file
 //! parameters = { m = 1.0, k = 15.0, x0 = 1.0 }
+//! step = 0.04               # its own step (s), a whole multiple of `step` (multi-rate)
 //!
 //! [[connection]]
 //! from = "mass2.x"
@@ -58,6 +62,8 @@ pub(super) struct SystemFile {
     pub parallel: Option<toml::Value>,
     /// Whether inputs get their partners' outputs right after initialization.
     pub initial_exchange: Option<bool>,
+    /// Multi-rate: `hold` or `extrapolate`.
+    pub slow_outputs: Option<String>,
     /// Gauss-Seidel order, by instance name.
     pub order: Option<Vec<String>>,
     /// Recorded variables, `instance.variable`.
@@ -94,6 +100,8 @@ pub(super) struct InstanceFile {
     /// Parameters and start values by variable name.
     #[serde(default)]
     pub parameters: toml::Table,
+    /// Its own communication step (s), a whole multiple of the system's.
+    pub step: Option<f64>,
 }
 
 /// A `[[connection]]` table.

@@ -57,6 +57,39 @@ impl AlgorithmKind {
     }
 }
 
+/// What faster instances read of a slower one's outputs inside its step (multi-rate).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SlowOutputs {
+    /// The outputs at the start of its step, held.
+    Hold,
+    /// The line through its outputs at the starts of its last two steps, extrapolated.
+    Extrapolate,
+}
+
+impl std::str::FromStr for SlowOutputs {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "hold" => Ok(SlowOutputs::Hold),
+            "extrapolate" => Ok(SlowOutputs::Extrapolate),
+            other => Err(format!(
+                "unknown slow_outputs \"{other}\" (use hold or extrapolate)"
+            )),
+        }
+    }
+}
+
+impl SlowOutputs {
+    /// The name as the system file spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SlowOutputs::Hold => "hold",
+            SlowOutputs::Extrapolate => "extrapolate",
+        }
+    }
+}
+
 /// Whether Jacobi steps the FMUs on their own threads (one per FMU; the results are the
 /// same bits either way).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -128,6 +161,14 @@ pub struct InstanceSpec {
     pub fmu: Arc<Fmu>,
     /// Values to set before initialization.
     pub start_values: Vec<StartValue>,
+    /// Its communication step as a multiple of the system's (1 unless it has its own).
+    #[serde(skip_serializing_if = "is_one")]
+    pub step_ratio: u64,
+}
+
+/// Whether a step ratio is the system's own step.
+fn is_one(ratio: &u64) -> bool {
+    *ratio == 1
 }
 
 /// An output feeding an input: `to = gain * from + offset`.
@@ -164,6 +205,10 @@ pub struct System {
     /// With `algorithm = "implicit"`, its settings (none otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub implicit: Option<ImplicitSettings>,
+    /// With an instance on a longer step (multi-rate), what faster ones read of its
+    /// outputs; none when every instance takes the system's step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slow_outputs: Option<SlowOutputs>,
     /// Jacobi: whether FMUs step on their own threads.
     pub parallel: Threads,
     /// Gauss-Seidel order (also inside implicit steps), as indices into `instances`.
@@ -186,6 +231,11 @@ pub struct System {
 }
 
 impl System {
+    /// Whether some instance steps slower than the system (multi-rate).
+    pub fn is_multi_rate(&self) -> bool {
+        self.instances.iter().any(|i| i.step_ratio > 1)
+    }
+
     /// The instance index with this name.
     pub fn instance_index(&self, name: &str) -> Option<usize> {
         self.instances.iter().position(|i| i.name == name)

@@ -111,3 +111,41 @@ pub fn columns(csv: &Path, names: &[&str]) -> Vec<Vec<f64>> {
         .map(|c| rows.iter().map(|row| row[c]).collect())
         .collect()
 }
+
+/// Two masses on springs joined by a spring, the undivided system the Oscillator pair
+/// tests split: masses (kg), own springs (N/m), coupling spring (N/m), dampers (N s/m).
+#[derive(Clone, Copy, Debug)]
+pub struct TwoMasses {
+    /// m1, m2 (kg).
+    pub masses: (f64, f64),
+    /// k1, k2 (N/m), without the coupling spring.
+    pub springs: (f64, f64),
+    /// kc (N/m).
+    pub coupling: f64,
+    /// c1, c2 (N s/m).
+    pub dampers: (f64, f64),
+}
+
+impl TwoMasses {
+    /// x1, x2 (m) at `t` (s) from x1 = 1 m at rest, by matrix exponential.
+    pub fn exact(&self, t: f64) -> (f64, f64) {
+        let (m1, m2) = self.masses;
+        let (k1, k2) = self.springs;
+        let (c1, c2) = self.dampers;
+        let kc = self.coupling;
+        #[rustfmt::skip]
+        let a = nalgebra::Matrix4::new(
+            0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            -(k1 + kc) / m1, kc / m1, -c1 / m1, 0.0,
+            kc / m2, -(k2 + kc) / m2, 0.0, -c2 / m2,
+        );
+        // exp(a t) as (exp(a t / 2^12))^(2^12): keeps the argument small for the Pade step.
+        let mut phi = (a * (t / 4096.0)).exp();
+        for _ in 0..12 {
+            phi = phi * phi;
+        }
+        let y = phi * nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0);
+        (y[0], y[1])
+    }
+}
