@@ -134,10 +134,9 @@ impl CouplingAlgorithm for MultiRate {
             return Ok(outcome);
         }
         // The inputs of every instance whose window begins at the new point.
-        for index in 0..self.ratios.len() {
+        for (index, instance) in instances.iter().enumerate() {
             if end_point % self.ratios[index] == 0 {
-                let mut instance = lock(&instances[index]);
-                self.write_inputs(exchange, index, &mut instance, end_point)?;
+                self.write_inputs(exchange, index, &mut lock(instance), end_point)?;
             }
         }
         Ok(StepOutcome::Complete)
