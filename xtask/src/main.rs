@@ -22,7 +22,8 @@
 //! - `lint`: `cargo fmt --check` and `cargo clippy -D warnings`;
 //! - `fuzz [--seconds N] [--seed S]`: the fuzz and property suite in release, N seconds per
 //!   target, then its kept regressions (see [`fuzz_suite`]);
-//! - `bench master [--steps N]`: the master's overhead next to direct C-ABI calls and FMPy;
+//! - `bench master [--steps N]`: the master's overhead next to direct C-ABI calls and FMPy,
+//!   then implicit coupling against Gauss-Seidel at equal error and on the coarse beam rig;
 //! - `bench flow [--steps N]`: lattice updates per second of the flow solver, 1 and 2 threads,
 //!   next to the memory-bandwidth limit measured in the same run;
 //! - `bench sweep`: `cosim sweep run`'s overhead per case and its speed-up on two jobs (see
@@ -449,6 +450,25 @@ fn bench(root: &Path, args: &[String]) -> Result<()> {
             &steps,
             "--fmpy-json",
             &fmpy_json.to_string_lossy(),
+        ],
+        &[],
+    )?;
+    println!();
+    run(
+        root,
+        &cargo(),
+        &[
+            "bench",
+            "--quiet",
+            "-p",
+            "master",
+            "--bench",
+            "coupling",
+            "--",
+            &oscillator.to_string_lossy(),
+            &root
+                .join("scenarios/beam-rig-coarse.toml")
+                .to_string_lossy(),
         ],
         &[],
     )
