@@ -1,7 +1,7 @@
 //! `cargo xtask coupling-study [SYSTEM...]`: how much the coupling scheme and step change the
 //! study's answers. Scenario A and B (CFD on a coarse 85 mm base grid with the car's refined boxes, and their quasi-steady
-//! variants) and the beam rig (CFD on its default 2.5 mm grid, 3 s each) run with Jacobi and
-//! Gauss-Seidel at communication steps of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
+//! variants) and the beam rig (CFD on its default 2.5 mm grid, 3 s each) run with Jacobi, the
+//! implicit scheme and Gauss-Seidel at communication steps of 0.02, 0.01, 0.005 and 0.0025 s. Prints, per system, stopping distance, max deceleration
 //! and max downforce (the beam: frequency and peak-to-peak amplitude) with the difference to
 //! the finest Gauss-Seidel run; writes every run under `out/coupling-study/` and the tables
 //! as `out/coupling-study/summary.json` (and per system in its directory). Naming systems
@@ -20,8 +20,10 @@ use crate::braking::figures::{BrakingFigures, Trajectory};
 /// Communication steps (s), coarsest first; the last is the reference.
 const STEPS: [f64; 4] = [0.02, 0.01, 0.005, 0.0025];
 
-/// The algorithms, the reference last.
-const ALGORITHMS: [&str; 2] = ["jacobi", "gauss-seidel"];
+/// The algorithms, the reference last. The implicit scheme takes its defaults (Gauss-Seidel
+/// inside in the file's order, IQN-ILS, tolerance 1e-6, linear inputs where an FMU takes
+/// them).
+const ALGORITHMS: [&str; 3] = ["jacobi", "implicit", "gauss-seidel"];
 
 /// What a system's runs are measured by.
 #[derive(Clone, Copy)]
@@ -97,6 +99,16 @@ struct RunFigures {
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<String>,
     wall_time_s: f64,
+    /// The implicit scheme's mean iterations per step, from `run.json`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    iterations_per_step: Option<f64>,
+}
+
+/// The mean iterations per step an implicit run recorded in `run.json` in `dir`.
+fn iterations_per_step(dir: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(dir.join("run.json")).ok()?;
+    let record: serde_json::Value = serde_json::from_str(&text).ok()?;
+    record["implicit"]["iterations_per_step_mean"].as_f64()
 }
 
 fn figures(kind: Kind, csv: &Path) -> Result<Figures> {
@@ -134,7 +146,7 @@ fn table(study: &Study, runs: &[RunFigures]) -> String {
     for name in &names {
         let _ = write!(text, "{name:>18}{:>9}", "diff");
     }
-    let _ = writeln!(text, "{:>10}", "wall (s)");
+    let _ = writeln!(text, "{:>10}{:>11}", "wall (s)", "iter/step");
     for run in runs {
         let _ = write!(text, "  {:<13}{:>9}", run.algorithm, run.step_s);
         if let Some(error) = &run.error {
@@ -158,7 +170,11 @@ fn table(study: &Study, runs: &[RunFigures]) -> String {
             };
             let _ = write!(text, "{shown:>18}{diff:>9}");
         }
-        let _ = writeln!(text, "{:>10.1}", run.wall_time_s);
+        let iterations = run
+            .iterations_per_step
+            .map(|i| format!("{i:.2}"))
+            .unwrap_or_default();
+        let _ = writeln!(text, "{:>10.1}{iterations:>11}", run.wall_time_s);
     }
     text
 }
@@ -216,6 +232,7 @@ pub fn coupling_study(root: &Path, args: &[String]) -> Result<()> {
                     figures,
                     error,
                     wall_time_s: started.elapsed().as_secs_f64(),
+                    iterations_per_step: iterations_per_step(&dir),
                 });
             }
         }
