@@ -292,12 +292,23 @@ fn run_command(cli: Cli, interrupt: &Interrupt) -> Result<ExitCode> {
                 }
                 Outcome::Interrupted { at } => format!("interrupted at t = {at} s"),
             };
+            let iterations = summary
+                .implicit
+                .as_ref()
+                .map(|i| {
+                    format!(
+                        " ({:.2} iterations per step, at most {})",
+                        i.mean_iterations(),
+                        i.max_iterations
+                    )
+                })
+                .unwrap_or_default();
             say!(
-                "{}: {} steps of {} s with {:?}, {ending}, wall time {:.3} s",
+                "{}: {} steps of {} s with {}{iterations}, {ending}, wall time {:.3} s",
                 system.display(),
                 summary.steps,
                 resolved.step,
-                resolved.algorithm,
+                resolved.algorithm.name(),
                 summary.wall_time.as_secs_f64()
             );
             for timing in &summary.timings {

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::algorithm::NotConverged;
+use crate::algorithm::{ImplicitStatistics, NotConverged};
 use crate::execution::Execution;
 use crate::import::FmuError;
 use crate::interrupt::Interrupt;
@@ -43,6 +43,8 @@ pub struct RunSummary {
     pub wall_time: Duration,
     /// Per instance time inside `fmi2DoStep`.
     pub timings: Vec<FmuTiming>,
+    /// An implicit run's iterations.
+    pub implicit: Option<ImplicitStatistics>,
     /// The results table.
     pub csv: PathBuf,
     /// The run record.
@@ -112,6 +114,7 @@ pub fn run(system: &System, options: &RunOptions) -> Result<RunSummary, RunError
             end_time: execution.time(),
             wall_time: began.elapsed(),
             timings,
+            implicit: execution.implicit_statistics().cloned(),
             csv,
             json,
         }),

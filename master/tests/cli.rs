@@ -119,7 +119,7 @@ gain = 2.0
     assert!(output.status.success(), "{}", stderr(&output));
     let text = stdout(&output);
     assert!(
-        text.contains("100 steps of 0.01 s with GaussSeidel, completed at t = 1 s"),
+        text.contains("100 steps of 0.01 s with gauss-seidel, completed at t = 1 s"),
         "{text}"
     );
     assert!(text.contains("doStep calls"), "{text}");
@@ -157,7 +157,7 @@ gain = 2.0
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(
-        stdout(&output).contains("10 steps of 0.05 s with Jacobi"),
+        stdout(&output).contains("10 steps of 0.05 s with jacobi"),
         "{}",
         stdout(&output)
     );

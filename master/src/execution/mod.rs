@@ -142,6 +142,11 @@ impl<'s> Execution<'s> {
         self.stepper.time
     }
 
+    /// An implicit run's iterations, once it stopped.
+    pub fn implicit_statistics(&self) -> Option<&ImplicitStatistics> {
+        self.stepper.implicit.as_ref()
+    }
+
     /// Time inside `fmi2DoStep` so far, per instance.
     fn timings(&self) -> Vec<FmuTiming> {
         self.instances
