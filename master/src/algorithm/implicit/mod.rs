@@ -56,8 +56,6 @@ pub struct Implicit {
     /// Per instance: whether it gets linear inputs (the waveform asks for them and the FMU
     /// can interpolate).
     ramps: Vec<bool>,
-    /// Per flat input: `instance.variable`.
-    names: Vec<String>,
     /// The iterate: the inputs at the step's end.
     x: Vec<f64>,
     /// The inputs at the step's start.
@@ -125,7 +123,6 @@ impl Implicit {
             offsets,
             fresh,
             ramps,
-            names: names.clone(),
             x: vec![0.0; inputs],
             start: vec![0.0; inputs],
             mapped: vec![0.0; inputs],
@@ -274,7 +271,7 @@ impl CouplingAlgorithm for Implicit {
                     time,
                     step,
                     iterations,
-                    input: self.names[worst].clone(),
+                    input: self.statistics.input_name(worst).to_owned(),
                     residual,
                     tolerance: self.settings.tolerance,
                 };

@@ -65,6 +65,11 @@ impl ImplicitStatistics {
         self.max_iterations = self.max_iterations.max(iterations);
     }
 
+    /// `instance.variable` of coupled input `index`.
+    pub fn input_name(&self, index: usize) -> &str {
+        &self.final_residuals[index].0
+    }
+
     /// Mean iterations per accepted step.
     pub fn mean_iterations(&self) -> f64 {
         if self.steps == 0 {
