@@ -182,14 +182,16 @@ fn stiff_pair_at_equal_error(fmu: &Path) -> Result<()> {
         "Stiff Oscillator pair (kc = {KC} N/m), {STOP} s, error = largest |x - exact| (m), wall = least of {REPEATS} runs\n"
     );
     println!(
-        "{:<34} {:>10} {:>12} {:>10} {:>12}",
-        "scheme", "step (s)", "fmi2DoStep", "wall (s)", "error (m)"
+        "{:<34} {:>10} {:>12} {:>11} {:>10} {:>12}",
+        "scheme", "step (s)", "fmi2DoStep", "iter/step", "wall (s)", "error (m)"
     );
+    let steps = (STOP / IMPLICIT_STEP).round();
     println!(
-        "{:<34} {:>10} {:>12} {:>10.4} {:>12.3e}",
+        "{:<34} {:>10} {:>12} {:>11.2} {:>10.4} {:>12.3e}",
         "implicit (IQN-ILS, linear inputs)",
         IMPLICIT_STEP,
         ours.do_steps,
+        ours.do_steps as f64 / (2.0 * steps),
         ours.wall.as_secs_f64(),
         target
     );
@@ -204,10 +206,11 @@ fn stiff_pair_at_equal_error(fmu: &Path) -> Result<()> {
         let theirs = measure_best(&system, &positions, REPEATS)?;
         let reached = error(&theirs.rows);
         println!(
-            "{:<34} {:>10} {:>12} {:>10.4} {:>12.3e}",
+            "{:<34} {:>10} {:>12} {:>11} {:>10.4} {:>12.3e}",
             "gauss-seidel",
             step,
             theirs.do_steps,
+            1,
             theirs.wall.as_secs_f64(),
             reached
         );

@@ -8,7 +8,6 @@ mod common;
 use master::load::Overrides;
 use master::run::{RunOptions, run};
 use master::system::{AlgorithmKind, System, Threads};
-use nalgebra::{Matrix4, Vector4};
 
 const M1: f64 = 1.0;
 const M2: f64 = 2.0;
@@ -17,7 +16,6 @@ const K2: f64 = 20.0;
 const KC: f64 = 5.0;
 const C1: f64 = 0.1;
 const C2: f64 = 0.2;
-const X1_0: f64 = 1.0;
 const T_END: f64 = 10.0;
 
 const SYSTEM: &str = r#"
@@ -46,22 +44,16 @@ to = "mass2.force"
 gain = 5.0
 "#;
 
-/// x1, x2 at T_END of the monolithic system M x'' + C x' + K x = 0, by matrix exponential.
+/// x1, x2 at T_END of the monolithic system M x'' + C x' + K x = 0 from x1 = 1 m (the
+/// system's `x0`), by matrix exponential.
 fn exact() -> (f64, f64) {
-    #[rustfmt::skip]
-    let a = Matrix4::new(
-        0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-        -(K1 + KC) / M1, KC / M1, -C1 / M1, 0.0,
-        KC / M2, -(K2 + KC) / M2, 0.0, -C2 / M2,
-    );
-    // exp(a T) as (exp(a T / 2^10))^(2^10): keeps the argument small for the Pade step.
-    let mut phi = (a * (T_END / 1024.0)).exp();
-    for _ in 0..10 {
-        phi = phi * phi;
+    common::TwoMasses {
+        masses: (M1, M2),
+        springs: (K1, K2),
+        coupling: KC,
+        dampers: (C1, C2),
     }
-    let y = phi * Vector4::new(X1_0, 0.0, 0.0, 0.0);
-    (y[0], y[1])
+    .exact(T_END)
 }
 
 fn simulate(

@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{TwoMasses, cosim, repack, rows, stderr, write_system};
+use common::{TwoMasses, cosim, rows, run_table, stderr, without_state_saving, write_system};
 
 const M1: f64 = 1.0;
 const M2: f64 = 2.0;
@@ -70,22 +70,7 @@ fn exact(kc: f64, t: f64) -> (f64, f64) {
 
 /// A run of `text` with `args`: its table (time, x1, x2) and run.json.
 fn run(text: &str, args: &[&str]) -> (Vec<Vec<f64>>, serde_json::Value) {
-    let dir = tempfile::tempdir().unwrap();
-    let file = write_system(dir.path(), text);
-    let out = dir.path().join("out");
-    let mut command = vec![
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    command.extend_from_slice(args);
-    let run = cosim(&command);
-    assert!(run.status.success(), "{}", stderr(&run));
-    let table = rows(&out.join("results.csv"), &["time", "mass1.x", "mass2.x"]);
-    let record = serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap())
-        .expect("run.json");
-    (table, record)
+    run_table(text, &["time", "mass1.x", "mass2.x"], args)
 }
 
 /// The largest deviation from the exact solution over the table.
@@ -318,21 +303,7 @@ fn bad_implicit_settings_are_refused_at_setup_by_name() {
 fn an_fmu_that_cannot_roll_back_is_refused_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let stubborn = dir.path().join("stubborn.fmu");
-    repack(
-        &common::oscillator_fmu(),
-        &stubborn,
-        |name, bytes| {
-            if name != "modelDescription.xml" {
-                return Some((name.to_owned(), bytes));
-            }
-            let xml = String::from_utf8(bytes).unwrap().replace(
-                "canGetAndSetFMUstate=\"true\"",
-                "canGetAndSetFMUstate=\"false\"",
-            );
-            Some((name.to_owned(), xml.into_bytes()))
-        },
-        &[],
-    );
+    without_state_saving(&common::oscillator_fmu(), &stubborn);
     let text =
         stiff_pair(1e3, 1.0, 0.01, "").replace("{oscillator}", &stubborn.display().to_string());
     let file = write_system(dir.path(), &text);

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{TwoMasses, cosim, rows, stderr, write_system};
+use common::{TwoMasses, cosim, rows, run_table, stderr, write_system};
 
 /// The soft pair of `scenarios/two-masses.toml`.
 const PAIR: TwoMasses = TwoMasses {
@@ -60,17 +60,7 @@ gain = 5.0
 
 /// The table (time, x1, x2) of a run of `text`.
 fn run(text: &str) -> Vec<Vec<f64>> {
-    let dir = tempfile::tempdir().unwrap();
-    let file = write_system(dir.path(), text);
-    let out = dir.path().join("out");
-    let run = cosim(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(run.status.success(), "{}", stderr(&run));
-    rows(&out.join("results.csv"), &["time", "mass1.x", "mass2.x"])
+    run_table(text, &["time", "mass1.x", "mass2.x"], &[]).0
 }
 
 /// The rows at the slow instance's points, every `SLOW / step`-th.

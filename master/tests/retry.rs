@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{cosim, oscillator_fmu, repack, rows, stderr, write_system};
+use common::{cosim, oscillator_fmu, rows, stderr, without_state_saving, write_system};
 
 /// An Oscillator driving the FaultInjector, which discards steps longer than 0.06 s, at a
 /// step of `step` with `extra` top-level settings.
@@ -135,21 +135,7 @@ fn retries_need_a_valid_min_step_and_fmus_that_can_roll_back() {
         assert!(stderr(&check).contains(expected), "{}", stderr(&check));
     }
     let stubborn = dir.path().join("stubborn.fmu");
-    repack(
-        &oscillator_fmu(),
-        &stubborn,
-        |name, bytes| {
-            if name != "modelDescription.xml" {
-                return Some((name.to_owned(), bytes));
-            }
-            let xml = String::from_utf8(bytes).unwrap().replace(
-                "canGetAndSetFMUstate=\"true\"",
-                "canGetAndSetFMUstate=\"false\"",
-            );
-            Some((name.to_owned(), xml.into_bytes()))
-        },
-        &[],
-    );
+    without_state_saving(&oscillator_fmu(), &stubborn);
     let text =
         system(0.1, "min_step = 0.01").replace("{oscillator}", &stubborn.display().to_string());
     let file = write_system(dir.path(), &text);

@@ -434,42 +434,34 @@ fn bench(root: &Path, args: &[String]) -> Result<()> {
         );
     }
     std::fs::write(&fmpy_json, &output.stdout)?;
-    run(
+    let oscillator = oscillator.to_string_lossy();
+    master_bench(
         root,
-        &cargo(),
+        "overhead",
         &[
-            "bench",
-            "--quiet",
-            "-p",
-            "master",
-            "--bench",
-            "overhead",
-            "--",
-            &oscillator.to_string_lossy(),
+            &oscillator,
             "--steps",
             &steps,
             "--fmpy-json",
             &fmpy_json.to_string_lossy(),
         ],
-        &[],
     )?;
     println!();
-    run(
+    master_bench(
         root,
-        &cargo(),
+        "coupling",
         &[
-            "bench",
-            "--quiet",
-            "-p",
-            "master",
-            "--bench",
-            "coupling",
-            "--",
-            &oscillator.to_string_lossy(),
+            &oscillator,
             &root
                 .join("scenarios/beam-rig-coarse.toml")
                 .to_string_lossy(),
         ],
-        &[],
     )
+}
+
+/// `cargo bench -p master --bench <name> -- <args>`.
+fn master_bench(root: &Path, name: &str, args: &[&str]) -> Result<()> {
+    let mut command = vec!["bench", "--quiet", "-p", "master", "--bench", name, "--"];
+    command.extend_from_slice(args);
+    run(root, &cargo(), &command, &[])
 }

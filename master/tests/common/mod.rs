@@ -149,3 +149,50 @@ impl TwoMasses {
         (y[0], y[1])
     }
 }
+
+/// A copy of the FMU at `source` at `target` whose model description denies
+/// `canGetAndSetFMUstate`, for the checks of what needs rolling back.
+pub fn without_state_saving(source: &Path, target: &Path) {
+    repack(
+        source,
+        target,
+        |name, bytes| {
+            if name != "modelDescription.xml" {
+                return Some((name.to_owned(), bytes));
+            }
+            let xml = String::from_utf8(bytes).unwrap().replace(
+                "canGetAndSetFMUstate=\"true\"",
+                "canGetAndSetFMUstate=\"false\"",
+            );
+            Some((name.to_owned(), xml.into_bytes()))
+        },
+        &[],
+    );
+}
+
+/// Runs the system `text` (see [`write_system`]) with `args` in a temporary directory, and
+/// returns the `columns` of its results and its run.json; a failed run panics with its
+/// stderr.
+pub fn run_table(
+    text: &str,
+    columns: &[&str],
+    args: &[&str],
+) -> (Vec<Vec<f64>>, serde_json::Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_system(dir.path(), text);
+    let out = dir.path().join("out");
+    let mut command = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    command.extend_from_slice(args);
+    let run = cosim(&command);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let record = std::fs::read_to_string(out.join("run.json")).expect("run.json");
+    (
+        rows(&out.join("results.csv"), columns),
+        serde_json::from_str(&record).expect("run.json is JSON"),
+    )
+}
