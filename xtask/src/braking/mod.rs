@@ -6,7 +6,10 @@
 //! (`results.csv`, `run.json`, flow snapshots in `flow/`), `summary.json` and the plots.
 //! `--quasi-steady` runs the scenarios' quasi-steady variants instead (the Flow FMU's
 //! coefficient map, seconds rather than minutes) into `out/braking-quasi-steady/`.
+//! `--ensemble N` runs N realizations of each with the CFD flow into `out/braking-ensemble/`
+//! and reports means with their 95 % intervals ([`ensemble`]).
 
+pub mod ensemble;
 pub mod figures;
 pub mod plots;
 pub mod report;
@@ -63,12 +66,15 @@ struct Options {
     resolution: Option<f64>,
     /// `--quasi-steady`: the scenarios' quasi-steady variants.
     quasi_steady: bool,
+    /// `--ensemble N`: N realizations of each scenario.
+    ensemble: Option<usize>,
 }
 
 fn parse(args: &[String]) -> Result<Options> {
     let mut options = Options {
         resolution: None,
         quasi_steady: false,
+        ensemble: None,
     };
     let mut args = args.iter();
     while let Some(arg) = args.next() {
@@ -85,13 +91,31 @@ fn parse(args: &[String]) -> Result<Options> {
                 options.resolution = Some(dx);
             }
             "--quasi-steady" => options.quasi_steady = true,
+            "--ensemble" => {
+                let value = args
+                    .next()
+                    .context("--ensemble needs a number of realizations")?;
+                let count = value
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|n| *n >= 2)
+                    .with_context(|| {
+                        format!("--ensemble {value}: the realizations must be 2 or more")
+                    })?;
+                options.ensemble = Some(count);
+            }
             other => bail!(
-                "cargo xtask braking: unknown option {other} (use --resolution DX or --quasi-steady)"
+                "cargo xtask braking: unknown option {other} (use --resolution DX, --quasi-steady or --ensemble N)"
             ),
         }
     }
     if options.quasi_steady && options.resolution.is_some() {
         bail!("cargo xtask braking: --resolution is for the CFD runs, not --quasi-steady");
+    }
+    if options.quasi_steady && options.ensemble.is_some() {
+        bail!(
+            "cargo xtask braking: --ensemble samples the CFD flow's phase; the quasi-steady runs have none"
+        );
     }
     Ok(options)
 }
@@ -100,6 +124,10 @@ fn parse(args: &[String]) -> Result<Options> {
 pub fn braking(root: &Path, args: &[String]) -> Result<()> {
     let options = parse(args)?;
     let cosim = crate::build_fmus_and_cosim(root)?;
+    if let Some(count) = options.ensemble {
+        let out = root.join("out/braking-ensemble");
+        return ensemble::ensemble(root, &cosim, &out, count, options.resolution);
+    }
     let out = root.join(if options.quasi_steady {
         "out/braking-quasi-steady"
     } else {
@@ -225,7 +253,6 @@ fn start_scenario(
         std::fs::remove_dir_all(&flow_dir)
             .with_context(|| format!("cannot clear {}", flow_dir.display()))?;
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut sets = Vec::new();
     if !options.quasi_steady {
         sets.push(format!("flow.output_dir={}", flow_dir.display()));
@@ -234,6 +261,21 @@ fn start_scenario(
     if let Some(dx) = options.resolution {
         sets.push(format!("flow.resolution={dx}"));
     }
+    let child = start_run(root, cosim, system, dir, &sets, threads)?;
+    Ok((child, Instant::now()))
+}
+
+/// Starts `cosim run system --out dir` with `--set` for each of `sets`, on `threads` threads
+/// (unless the environment sets the thread count), its output going to `dir/`[`LOG`].
+fn start_run(
+    root: &Path,
+    cosim: &Path,
+    system: &str,
+    dir: &Path,
+    sets: &[String],
+    threads: usize,
+) -> Result<Child> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let log_path = dir.join(LOG);
     let log = std::fs::File::create(&log_path)
         .with_context(|| format!("cannot create {}", log_path.display()))?;
@@ -242,12 +284,11 @@ fn start_scenario(
         .current_dir(root)
         .args(["run", system, "--quiet", "--out"])
         .arg(dir);
-    for set in &sets {
+    for set in sets {
         command.args(["--set", set]);
     }
     master::sweep::execute::limit_threads(&mut command, threads);
-    let child = command.stdout(log.try_clone()?).stderr(log).spawn()?;
-    Ok((child, Instant::now()))
+    Ok(command.stdout(log.try_clone()?).stderr(log).spawn()?)
 }
 
 /// Waits for every child; returns each one's exit status and wall time (s), in order.
