@@ -10,8 +10,11 @@
 //! inputs agree until the decision), so B takes A's from the Flow FMU's warm-up cache: the A
 //! runs go first, and each B starts after its A has stored its warm-up.
 //!
-//! The runs go one per core. Each writes into `out/braking-ensemble/<scenario>/r<k>/`; the
-//! summary is `out/braking-ensemble/summary.json` and the plots sit next to it.
+//! The runs go one per core, from a queue here rather than through `cosim sweep`, so that the
+//! order (every A, then every B) and the single-run figures (`BrakingFigures`, with the
+//! braking decision found in each run) are the braking report's own. Each writes into
+//! `out/braking-ensemble/<scenario>/r<k>/`; the summary is `out/braking-ensemble/summary.json`
+//! and the plots sit next to it.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -57,6 +60,7 @@ fn base_warmup(root: &Path, system: &str) -> Result<f64> {
 
 /// One run of the ensemble.
 struct Job<'a> {
+    /// Its scenario.
     scenario: &'a Scenario,
     /// Its realization.
     realization: usize,
@@ -114,8 +118,9 @@ pub struct Interval {
     pub mean: f64,
     /// The sample standard deviation.
     pub sd: f64,
-    /// The 95 % Student-t interval of the mean.
+    /// The lower end of the 95 % Student-t interval of the mean.
     pub ci95_low: f64,
+    /// Its upper end.
     pub ci95_high: f64,
     /// Half its width.
     pub half_width: f64,
@@ -144,8 +149,11 @@ fn named(figures: &BrakingFigures) -> Result<Named> {
 /// The intervals of A, of B and of the paired B - A, per figure.
 #[derive(Debug, Serialize)]
 pub struct Intervals {
+    /// Scenario A's figures.
     pub stationary: BTreeMap<String, Interval>,
+    /// Scenario B's figures.
     pub moving_wing: BTreeMap<String, Interval>,
+    /// B - A, realization by realization.
     pub difference: BTreeMap<String, Interval>,
 }
 
@@ -181,20 +189,30 @@ pub fn intervals(pairs: &[(Named, Named)]) -> Result<Intervals> {
 /// One realization in `summary.json`.
 #[derive(Serialize)]
 struct Realization {
+    /// Its flow's warm-up (s).
     warmup_time_s: f64,
+    /// A's figures.
     stationary: Named,
+    /// B's figures.
     moving_wing: Named,
+    /// The wall time of A's run and B's (s).
     wall_time_s: (f64, f64),
 }
 
 /// `summary.json` of an ensemble: the means under the single run's keys, then the rest.
 #[derive(Serialize)]
 struct EnsembleSummary<'a> {
+    /// A's means.
     stationary: BTreeMap<&'a str, f64>,
+    /// B's means.
     moving_wing: BTreeMap<&'a str, f64>,
+    /// How many realizations.
     realizations: usize,
+    /// [`PHASE_SPREAD`] (s).
     warmup_spread_s: f64,
+    /// The intervals.
     intervals: &'a Intervals,
+    /// Every realization.
     runs: Vec<Realization>,
 }
 
@@ -260,6 +278,7 @@ fn on_common_grid(runs: &[&Trajectory]) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64
 
 /// One signal of a scenario's realizations on a common time grid.
 struct Histories<'a> {
+    /// The scenario.
     scenario: &'a Scenario,
     /// Time (s).
     time: Vec<f64>,
