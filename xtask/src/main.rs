@@ -31,6 +31,8 @@
 //! - `sweep-study`: scenario B - A (quasi-steady) against road friction, wing deployment delay
 //!   and initial speed, three `cosim sweep` runs (see [`sweep_study`]);
 //! - `validate-flow`: the flow solver's benchmark cases on finer grids;
+//! - `flow-spectrum [seconds]`: the power spectra of the car's loads in held flow, next to the
+//!   domain's acoustic modes and the body's shedding (see [`flow_spectrum`]);
 //! - `flow-grid [dx...]`: the car's loads at 40.31 m/s, wing at 0 and 50 degrees, on three
 //!   grids, and the 2D drag area behind the default effective width;
 //! - `flow-braking [dx] [s]`: the car's flow through a whole stop with a prescribed speed
@@ -45,6 +47,7 @@ mod beam_response;
 mod bench_sweep;
 mod braking;
 mod coupling_study;
+mod flow_spectrum;
 mod fuzz_suite;
 mod package;
 mod python;
@@ -129,11 +132,12 @@ fn main() -> Result<()> {
         Some("bench") => bench(&root, &args[1..]),
         Some("validate-flow") => flow_example(&root, "validate_flow", &args[1..]),
         Some("flow-grid") => flow_example(&root, "flow_grid", &args[1..]),
+        Some("flow-spectrum") => flow_spectrum::flow_spectrum(&root, &args[1..]),
         Some("flow-braking") => flow_example(&root, "flow_braking", &args[1..]),
         Some("flow-map") => flow_example(&root, "flow_map", &args[1..]),
         other => {
             eprintln!(
-                "usage: cargo xtask <braking|beam|beam-response|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|fuzz|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-braking|flow-map>{}",
+                "usage: cargo xtask <braking|beam|beam-response|coupling-study|sweep-study|fmus|test-fmus|foreign-fmus|model-descriptions|venv|demo|test|lint|fuzz|bench master|bench flow|bench sweep|validate-flow|flow-grid|flow-spectrum|flow-braking|flow-map>{}",
                 other
                     .map(|o| format!("\nunknown command \"{o}\""))
                     .unwrap_or_default()
