@@ -5,8 +5,8 @@
 //!
 //! Realization k develops its flow for `W + k S / N` before the braking decision, with `W`
 //! the scenarios' own `warmup_time` and `S` [`PHASE_SPREAD`]: the realizations meet the
-//! decision at phases of the body's load swing spread evenly over one period of it, a
-//! stratified sample of that phase. A and B of one realization develop the same flow (their
+//! decision at phases of the body's load swing spread evenly over more than one period of
+//! it, a stratified sample of that phase. A and B of one realization develop the same flow (their
 //! inputs agree until the decision), so B takes A's from the Flow FMU's warm-up cache: the A
 //! runs go first, and each B starts after its A has stored its warm-up.
 //!
@@ -29,9 +29,9 @@ use serde::Serialize;
 use super::figures::{BrakingFigures, Trajectory};
 use super::{SCENARIOS, Scenario};
 
-/// The span of warm-up lengths the realizations spread over (s): one period of the body's
-/// downforce swing, which the held developed flow shows at 3 to 4 Hz (about +-1.5 kN;
-/// docs/study.md), rounded up to 0.3 s.
+/// The span of warm-up lengths the realizations spread over (s). The body's lift in held
+/// flow peaks at its 8 Hz shedding with a sub-harmonic at 4 Hz (`cargo xtask flow-spectrum`,
+/// docs/study.md), so 0.3 s spans more than a period of either.
 pub const PHASE_SPREAD: f64 = 0.3;
 
 /// The warm-up lengths (s) of `count` realizations from the scenarios' own `base` (s).
