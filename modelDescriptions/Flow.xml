@@ -53,7 +53,13 @@
     <ScalarVariable name="viscosity" valueReference="2" description="Kinematic viscosity of the air" causality="parameter" variability="fixed">
       <Real unit="m2/s" min="5e-324" start="0.000015"/>
     </ScalarVariable>
-    <ScalarVariable name="span" valueReference="3" description="Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)" causality="parameter" variability="fixed">
+    <ScalarVariable name="span" valueReference="3" description="Span every part's 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="span_body" valueReference="17" description="The body's own span for its 2D forces per metre (0: span)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="span_wing" valueReference="18" description="The wing's own span for its 2D forces per metre (0: span)" causality="parameter" variability="fixed">
       <Real unit="m" min="0" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="mach_limit" valueReference="4" description="Lattice Mach number of the fastest free stream; sets the lattice time step" causality="parameter" variability="fixed">
@@ -170,8 +176,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="32" dependencies="" dependenciesKind=""/>
-      <Unknown index="33" dependencies="" dependenciesKind=""/>
       <Unknown index="34" dependencies="" dependenciesKind=""/>
       <Unknown index="35" dependencies="" dependenciesKind=""/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
@@ -179,10 +183,10 @@
       <Unknown index="38" dependencies="" dependenciesKind=""/>
       <Unknown index="39" dependencies="" dependenciesKind=""/>
       <Unknown index="40" dependencies="" dependenciesKind=""/>
+      <Unknown index="41" dependencies="" dependenciesKind=""/>
+      <Unknown index="42" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
       <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
@@ -190,6 +194,8 @@
       <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

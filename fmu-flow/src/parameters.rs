@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use flow_solver::simulation::settings::{
-    DEFAULT_MACH_LIMIT, DEFAULT_SMAGORINSKY, SEA_LEVEL_DENSITY, SEA_LEVEL_VISCOSITY,
+    DEFAULT_MACH_LIMIT, DEFAULT_SMAGORINSKY, SEA_LEVEL_DENSITY, SEA_LEVEL_VISCOSITY, Spans,
 };
 
 /// The parameters as the host sets them (SI units; 0 for a domain length means the
@@ -24,9 +24,13 @@ pub struct FlowParameters {
     pub density: f64,
     /// Kinematic viscosity (m^2/s).
     pub viscosity: f64,
-    /// Span the 2D loads are multiplied by (m; 0: the configuration's default, the beam's
-    /// length or the car's effective width).
+    /// Span every part's 2D loads are multiplied by (m; 0: the configuration's default, the
+    /// beam's length or the car's effective width).
     pub span: f64,
+    /// The body's own span (m; 0: `span`).
+    pub span_body: f64,
+    /// The wing's own span (m; 0: `span`).
+    pub span_wing: f64,
     /// Lattice Mach number of the fastest free stream.
     pub mach_limit: f64,
     /// The fastest free-stream speed of the run (m/s); 0 takes the initial `speed`.
@@ -83,6 +87,8 @@ pub mod start {
     pub const VISCOSITY: f64 = SEA_LEVEL_VISCOSITY;
     /// `span` (m): the configuration's default.
     pub const SPAN: f64 = 0.0;
+    /// `span_body` and `span_wing` (m): `span`.
+    pub const PART_SPAN: f64 = 0.0;
     /// `mach_limit`.
     pub const MACH_LIMIT: f64 = DEFAULT_MACH_LIMIT;
     /// `max_speed` (m/s): the initial speed.
@@ -120,6 +126,18 @@ pub mod start {
     }
 }
 
+impl FlowParameters {
+    /// Each part's span (m) when every part's is `span` (m): `span_body` and `span_wing`
+    /// where given (not 0).
+    pub fn spans(&self, span: f64) -> Spans {
+        let own = |given: f64| if given == 0.0 { span } else { given };
+        Spans {
+            body: own(self.span_body),
+            wing: own(self.span_wing),
+        }
+    }
+}
+
 impl Default for FlowParameters {
     fn default() -> Self {
         Self {
@@ -130,6 +148,8 @@ impl Default for FlowParameters {
             density: start::DENSITY,
             viscosity: start::VISCOSITY,
             span: start::SPAN,
+            span_body: start::PART_SPAN,
+            span_wing: start::PART_SPAN,
             mach_limit: start::MACH_LIMIT,
             max_speed: start::MAX_SPEED,
             smagorinsky: start::SMAGORINSKY,

@@ -87,11 +87,48 @@ impl FlowParameters {
             refinement_levels,
             density: self.density,
             viscosity: self.viscosity,
-            span,
+            spans: self.spans(span),
             mach_limit: self.mach_limit,
             fastest_speed,
             smagorinsky: self.smagorinsky,
             turbulence: (self.turbulence_intensity, self.turbulence_length),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use flow_solver::geometry::car::source_resources;
+
+    use super::*;
+
+    #[test]
+    fn each_part_takes_its_own_span_or_else_span_or_else_the_configurations() {
+        let car = |span: f64, span_body: f64, span_wing: f64| {
+            let params = FlowParameters {
+                configuration: "car".into(),
+                span,
+                span_body,
+                span_wing,
+                ..FlowParameters::default()
+            };
+            let k = Kinematics {
+                speed: 40.0,
+                ..Kinematics::default()
+            };
+            params.settings(&k, &source_resources()).unwrap().spans
+        };
+        let width = car(0.0, 0.0, 0.0).body;
+        assert_eq!(
+            car(0.0, 0.0, 0.0).wing,
+            width,
+            "both the car's effective width"
+        );
+        assert_eq!(car(0.8, 0.0, 0.0).body, 0.8);
+        assert_eq!(car(0.8, 0.0, 0.0).wing, 0.8);
+        assert_eq!(car(0.0, 0.0, 1.3).body, width);
+        assert_eq!(car(0.0, 0.0, 1.3).wing, 1.3);
+        assert_eq!(car(0.8, 0.6, 1.3).body, 0.6);
+        assert_eq!(car(0.8, 0.6, 1.3).wing, 1.3);
     }
 }

@@ -50,6 +50,10 @@ pub mod vr {
     pub const CG_TO_FRONT_AXLE: u32 = 15;
     /// `cg_height`.
     pub const CG_HEIGHT: u32 = 16;
+    /// `span_body`.
+    pub const SPAN_BODY: u32 = 17;
+    /// `span_wing`.
+    pub const SPAN_WING: u32 = 18;
     /// `speed`.
     pub const SPEED: u32 = 100;
     /// `accel`.
@@ -120,10 +124,20 @@ pub(crate) const VARIABLES: &[V] = &[
         .greater_than(0.0)
         .start(start::VISCOSITY),
     V::real_parameter("span", vr::SPAN, |s| s.params.span, |s, v| s.params.span = v)
-        .describe("Span the 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)")
+        .describe("Span every part's 2D forces per metre are multiplied by (0: the configuration's default, the beam's 0.54 m length or the car's effective width)")
         .unit("m")
         .min(0.0)
         .start(start::SPAN),
+    V::real_parameter("span_body", vr::SPAN_BODY, |s| s.params.span_body, |s, v| s.params.span_body = v)
+        .describe("The body's own span for its 2D forces per metre (0: span)")
+        .unit("m")
+        .min(0.0)
+        .start(start::PART_SPAN),
+    V::real_parameter("span_wing", vr::SPAN_WING, |s| s.params.span_wing, |s, v| s.params.span_wing = v)
+        .describe("The wing's own span for its 2D forces per metre (0: span)")
+        .unit("m")
+        .min(0.0)
+        .start(start::PART_SPAN),
     V::real_parameter("mach_limit", vr::MACH_LIMIT, |s| s.params.mach_limit, |s, v| s.params.mach_limit = v)
         .describe("Lattice Mach number of the fastest free stream; sets the lattice time step")
         .greater_than(0.0)

@@ -4,7 +4,7 @@
 
 use flow_solver::geometry::{Domain, Floor, Geometry, RefinedBox, beam};
 use flow_solver::kinematics::Kinematics;
-use flow_solver::simulation::{FlowError, FlowSettings, FlowSimulation};
+use flow_solver::simulation::{FlowError, FlowSettings, FlowSimulation, Spans};
 
 const SPEED: f64 = 4.0;
 const EDGE: f64 = 0.05;
@@ -26,7 +26,7 @@ fn settings() -> FlowSettings {
         resolution: 0.005,
         density: 1.225,
         viscosity: 1.5e-5,
-        span: 0.54,
+        spans: Spans::uniform(0.54),
         mach_limit: 0.1,
         fastest_speed: SPEED,
         smagorinsky: 0.1,

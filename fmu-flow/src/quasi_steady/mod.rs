@@ -128,7 +128,9 @@ pub fn initialize(
             } else {
                 params.span
             };
-            let model = SectionQuasiSteady::new(map, params.density, span, inputs);
+            // The beam is one body: its section's loads take the body's span.
+            let model =
+                SectionQuasiSteady::new(map, params.density, params.spans(span).body, inputs);
             Ok(QuasiSteadyModel::new(MapModel::Section(model), inputs, log))
         }
         Configuration::Car => {
@@ -153,7 +155,7 @@ pub fn initialize(
                 _ if params.span == 0.0 => default_span()?,
                 _ => params.span,
             };
-            let model = QuasiSteady::new(map, params.density, span, inputs);
+            let model = QuasiSteady::new(map, params.density, params.spans(span), inputs);
             Ok(QuasiSteadyModel::new(MapModel::Car(model), inputs, log))
         }
     }

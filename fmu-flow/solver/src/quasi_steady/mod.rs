@@ -23,7 +23,9 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::kinematics::Kinematics;
-use crate::simulation::{FlowError, FlowSettings, FlowSimulation, Loads, PartLoads, SettingsError};
+use crate::simulation::{
+    FlowError, FlowSettings, FlowSimulation, Loads, PartLoads, SettingsError, Spans,
+};
 
 /// The car map's wing angles (degrees): the zero position to the air-brake position.
 pub const CAR_MAP_WING_DEG: [f64; 6] = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0];
@@ -253,29 +255,30 @@ pub struct QuasiSteady {
     pub map: CoefficientMap,
     /// Air density (kg/m^3).
     pub density: f64,
-    /// Span the per-metre loads are multiplied by (m).
-    pub span: f64,
+    /// The widths each part's per-metre loads are multiplied by (m).
+    pub spans: Spans,
     /// The loads of the last step (N, N m).
     loads: PartLoads,
 }
 
 impl QuasiSteady {
     /// The model, with the loads at the initial kinematics `k`.
-    pub fn new(map: CoefficientMap, density: f64, span: f64, k: &Kinematics) -> Self {
+    pub fn new(map: CoefficientMap, density: f64, spans: Spans, k: &Kinematics) -> Self {
         let mut model = Self {
             map,
             density,
-            span,
+            spans,
             loads: PartLoads::default(),
         };
         model.loads = model.loads_at(k);
         model
     }
 
-    /// The loads (N, N m) at the kinematics `k`: coefficients times `rho V |V| / 2` and span.
+    /// The loads (N, N m) at the kinematics `k`: coefficients times `rho V |V| / 2` and each
+    /// part's span.
     pub fn loads_at(&self, k: &Kinematics) -> PartLoads {
         let q = 0.5 * self.density * k.speed * k.speed.abs();
-        self.map.coefficients(k).scaled(q * self.span)
+        self.map.coefficients(k).over(self.spans, q)
     }
 
     /// A communication step of `step` s from inputs `k`: the loads at the step's middle, the
@@ -328,7 +331,7 @@ pub fn measure_blocks(
     step: f64,
 ) -> Result<Vec<PartLoads>, MeasureError> {
     let q = 0.5 * settings.density * k.speed * k.speed;
-    let span = settings.span;
+    let spans = settings.spans;
     let mut flow = FlowSimulation::new(settings, *k, 0.0)?;
     flow.warm_up(k, develop)?;
     let per_block = (block / step).round().max(1.0) as usize;
@@ -339,7 +342,11 @@ pub fn measure_blocks(
             flow.advance(k, ((b * per_block + n) as f64) * step, step)?;
             sum.add(flow.loads());
         }
-        means.push(sum.scaled(1.0 / (per_block as f64 * q * span)));
+        let scale = |span: f64| 1.0 / (per_block as f64 * q * span);
+        means.push(PartLoads {
+            body: sum.body.scaled(scale(spans.body)),
+            wing: sum.wing.scaled(scale(spans.wing)),
+        });
     }
     Ok(means)
 }
@@ -401,7 +408,7 @@ mod tests {
             speed: 20.0,
             ..Kinematics::default()
         };
-        let model = QuasiSteady::new(map(), 1.2, 0.5, &k);
+        let model = QuasiSteady::new(map(), 1.2, Spans::uniform(0.5), &k);
         let q_span = 0.5 * 1.2 * 400.0 * 0.5;
         let loads = model.loads();
         assert!((loads.body.fx + q_span).abs() < 1e-9, "{loads:?}");
@@ -423,7 +430,7 @@ mod tests {
             wing_rate: 2.0,
             ..Kinematics::default()
         };
-        let mut model = QuasiSteady::new(map(), 1.2, 1.0, &start);
+        let mut model = QuasiSteady::new(map(), 1.2, Spans::uniform(1.0), &start);
         model.advance(&start, 0.1);
         let middle = Kinematics {
             speed: 19.6,
@@ -456,5 +463,33 @@ mod tests {
         );
         map().save(&file).unwrap();
         assert_eq!(CoefficientMap::load(&file).unwrap(), map());
+    }
+
+    #[test]
+    fn a_parts_span_scales_its_own_loads_and_no_others() {
+        let k = Kinematics {
+            speed: 40.0,
+            wing_angle: 0.5,
+            pitch: 0.05,
+            ..Default::default()
+        };
+        let same = QuasiSteady::new(map(), 1.2, Spans::uniform(0.5), &k).loads();
+        let wide_wing = Spans {
+            body: 0.5,
+            wing: 1.5,
+        };
+        let wider = QuasiSteady::new(map(), 1.2, wide_wing, &k).loads();
+        assert!(same.wing.fx != 0.0 && same.wing.fz != 0.0, "{same:?}");
+        assert_eq!(wider.body, same.body, "the body's loads keep their bits");
+        for (a, b) in [
+            (wider.wing.fx, same.wing.fx),
+            (wider.wing.fz, same.wing.fz),
+            (wider.wing.my, same.wing.my),
+        ] {
+            assert!(
+                (a - 3.0 * b).abs() <= 1e-12 * b.abs(),
+                "{a} against 3 x {b}"
+            );
+        }
     }
 }

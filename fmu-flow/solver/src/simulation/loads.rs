@@ -66,6 +66,14 @@ impl PartLoads {
         }
     }
 
+    /// Each part's loads times `factor` and its own span of `spans`.
+    pub fn over(self, spans: super::Spans, factor: f64) -> PartLoads {
+        PartLoads {
+            body: self.body.scaled(factor * spans.body),
+            wing: self.wing.scaled(factor * spans.wing),
+        }
+    }
+
     /// On all parts.
     pub fn total(&self) -> Loads {
         let mut total = self.body;
@@ -90,10 +98,11 @@ impl FlowSimulation {
             // The lattice's counter-clockwise moment about the reference point is the
             // nose-down pitching moment (x points backward, y up).
             let about_reference = moment + rx * fy - ry * fx;
+            let span = self.settings.spans.of(part.kind);
             let part_loads = Loads {
-                fx: -s.force_per_metre(fx) * self.settings.span,
-                fz: s.force_per_metre(fy) * self.settings.span,
-                my: s.moment_per_metre(about_reference) * self.settings.span,
+                fx: -s.force_per_metre(fx) * span,
+                fz: s.force_per_metre(fy) * span,
+                my: s.moment_per_metre(about_reference) * span,
             };
             match part.kind {
                 PartKind::Body => loads.body.add(part_loads),

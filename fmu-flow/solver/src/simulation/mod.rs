@@ -43,7 +43,7 @@ use crate::units::Scaling;
 pub use error::FlowError;
 pub use loads::{Loads, PartLoads};
 use refined_boxes::finest_node_shift;
-pub use settings::{FlowSettings, MAX_CELLS, MAX_MACH, SettingsError};
+pub use settings::{FlowSettings, MAX_CELLS, MAX_MACH, SettingsError, Spans};
 use settings::{check_domain, check_settings, lattice_size};
 
 /// The flow of one configuration, its grid and the loads of the last step.

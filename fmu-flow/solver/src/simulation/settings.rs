@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Domain, Geometry};
+use crate::geometry::{Domain, Geometry, PartKind};
 
 /// What the solver needs: the geometry and the numerical and physical settings (SI units).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -16,8 +16,8 @@ pub struct FlowSettings {
     pub density: f64,
     /// Kinematic viscosity of the air (m^2/s).
     pub viscosity: f64,
-    /// Span the 2D loads per metre are multiplied by (m).
-    pub span: f64,
+    /// The widths each part's 2D loads per metre are multiplied by (m).
+    pub spans: Spans,
     /// Lattice Mach number of the fastest free-stream speed: sets the time step.
     pub mach_limit: f64,
     /// The fastest free-stream speed of the run (m/s).
@@ -36,7 +36,7 @@ impl FlowSettings {
     /// Air at sea level ([`SEA_LEVEL_DENSITY`], [`SEA_LEVEL_VISCOSITY`]) around `geometry` on
     /// a grid of `resolution` m, with the Flow FMU's numerical defaults ([`DEFAULT_MACH_LIMIT`]
     /// on `fastest_speed` m/s, [`DEFAULT_SMAGORINSKY`], steady inflow, the geometry's default
-    /// refinement) and loads over `span` m.
+    /// refinement) and every part's loads over `span` m.
     pub fn in_air(geometry: Geometry, resolution: f64, span: f64, fastest_speed: f64) -> Self {
         Self {
             refinement_levels: geometry.default_refinement_levels,
@@ -44,11 +44,39 @@ impl FlowSettings {
             resolution,
             density: SEA_LEVEL_DENSITY,
             viscosity: SEA_LEVEL_VISCOSITY,
-            span,
+            spans: Spans::uniform(span),
             mach_limit: DEFAULT_MACH_LIMIT,
             fastest_speed,
             smagorinsky: DEFAULT_SMAGORINSKY,
             turbulence: (0.0, 0.1),
+        }
+    }
+}
+
+/// The width each kind of part's 2D loads per metre are multiplied by (m): the body's and
+/// the wing's differ on a car, whose wing spans more than the body's drag-matched width.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spans {
+    /// The body's (m).
+    pub body: f64,
+    /// The wing's (m).
+    pub wing: f64,
+}
+
+impl Spans {
+    /// `span` m for every part.
+    pub fn uniform(span: f64) -> Self {
+        Self {
+            body: span,
+            wing: span,
+        }
+    }
+
+    /// The span of a part of `kind` (m).
+    pub fn of(&self, kind: PartKind) -> f64 {
+        match kind {
+            PartKind::Body => self.body,
+            PartKind::Wing => self.wing,
         }
     }
 }
@@ -162,7 +190,10 @@ pub(super) fn check_settings(s: &FlowSettings) -> Result<(), SettingsError> {
     require(s.viscosity > 0.0, "viscosity", s.viscosity, "m2/s", || {
         "must be positive".into()
     })?;
-    require(s.span > 0.0, "span", s.span, "m", || {
+    require(s.spans.body > 0.0, "span_body", s.spans.body, "m", || {
+        "must be positive".into()
+    })?;
+    require(s.spans.wing > 0.0, "span_wing", s.spans.wing, "m", || {
         "must be positive".into()
     })?;
     require(

@@ -57,7 +57,7 @@ pub fn square_cylinder(
         resolution: edge / cells as f64,
         density: 1.225,
         viscosity: speed * edge / 100.0,
-        span: 1.0,
+        spans: crate::simulation::Spans::uniform(1.0),
         mach_limit: mach,
         fastest_speed: speed,
         smagorinsky: 0.0,
