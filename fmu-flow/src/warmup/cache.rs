@@ -3,8 +3,8 @@
 //!
 //! A cache entry is the whole [`FlowSimulation`] after its warm-up, in a file named by a
 //! 64-bit FNV-1a hash of everything the warmed-up flow depends on: the settings (geometry,
-//! grid, fluid, span, Mach limit, subgrid model, turbulence), the initial kinematics, the
-//! start time, the warm-up time, this crate's version and [`FORMAT`]. The file repeats the
+//! grid, fluid, the parts' spans, Mach limit, subgrid model, turbulence), the initial
+//! kinematics, the start time, the warm-up time, this crate's version and [`FORMAT`]. The file repeats the
 //! hashed key, so a hash collision reads as a miss, not as a wrong flow. Files are written
 //! to a temporary name and renamed, so a crashed or concurrent run never leaves a half
 //! file under an entry's name.
@@ -21,7 +21,7 @@ use flow_solver::kinematics::Kinematics;
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 /// The cache format and solver revision; part of every key.
-pub const FORMAT: u32 = 3;
+pub const FORMAT: u32 = 4;
 
 /// The first bytes of every entry.
 const MAGIC: &[u8; 8] = b"FLOWWARM";
