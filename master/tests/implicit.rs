@@ -9,7 +9,9 @@
 
 mod common;
 
-use common::{TwoMasses, cosim, rows, run_table, stderr, without_state_saving, write_system};
+use common::{
+    TwoMasses, cosim, rows, run_table, run_through_ssp, stderr, without_state_saving, write_system,
+};
 
 const M1: f64 = 1.0;
 const M2: f64 = 2.0;
@@ -368,30 +370,12 @@ gain = 1.0
 #[test]
 fn implicit_settings_survive_an_ssp_round_trip() {
     let settings = "inner = \"jacobi\"\ntolerance = 1e-9\nmax_iterations = 40\non_max_iterations = \"warn\"\nacceleration = \"iqn-ils\"\nrelaxation = 0.2\nreuse = 4\nfilter = 0.05\nwaveform = \"hold\"";
-    let dir = tempfile::tempdir().unwrap();
-    let file = write_system(dir.path(), &stiff_pair(1e3, 0.5, 0.01, settings));
-    let package = dir.path().join("pair.ssp");
-    let export = cosim(&[
-        "export-ssp",
-        file.to_str().unwrap(),
-        package.to_str().unwrap(),
-    ]);
-    assert!(export.status.success(), "{}", stderr(&export));
-    let (from_toml, toml_record) = run(&stiff_pair(1e3, 0.5, 0.01, settings), &[]);
-    let out = dir.path().join("from-ssp");
-    let run_ssp = cosim(&[
-        "run",
-        package.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(run_ssp.status.success(), "{}", stderr(&run_ssp));
-    let ssp_record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let text = stiff_pair(1e3, 0.5, 0.01, settings);
+    let (from_toml, toml_record) = run(&text, &[]);
+    let (from_ssp, ssp_record) = run_through_ssp(&text, &["time", "mass1.x", "mass2.x"]);
     assert_eq!(
         ssp_record["system"]["implicit"], toml_record["system"]["implicit"],
         "{ssp_record}"
     );
-    let from_ssp = rows(&out.join("results.csv"), &["time", "mass1.x", "mass2.x"]);
     assert_eq!(from_ssp, from_toml);
 }

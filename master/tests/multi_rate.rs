@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{TwoMasses, cosim, rows, run_table, stderr, write_system};
+use common::{TwoMasses, cosim, run_table, run_through_ssp, stderr, write_system};
 
 /// The soft pair of `scenarios/two-masses.toml`.
 const PAIR: TwoMasses = TwoMasses {
@@ -184,29 +184,12 @@ fn bad_multi_rate_settings_are_refused_at_setup() {
 
 #[test]
 fn multi_rate_settings_survive_an_ssp_round_trip() {
-    let dir = tempfile::tempdir().unwrap();
     let text = system(
         BASE,
         "gauss-seidel",
         Some(SLOW),
         "slow_outputs = \"extrapolate\"",
     );
-    let file = write_system(dir.path(), &text);
-    let package = dir.path().join("pair.ssp");
-    let export = cosim(&[
-        "export-ssp",
-        file.to_str().unwrap(),
-        package.to_str().unwrap(),
-    ]);
-    assert!(export.status.success(), "{}", stderr(&export));
-    let out = dir.path().join("from-ssp");
-    let run_ssp = cosim(&[
-        "run",
-        package.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(run_ssp.status.success(), "{}", stderr(&run_ssp));
-    let from_ssp = rows(&out.join("results.csv"), &["time", "mass1.x", "mass2.x"]);
+    let (from_ssp, _) = run_through_ssp(&text, &["time", "mass1.x", "mass2.x"]);
     assert_eq!(from_ssp, run(&text));
 }

@@ -196,3 +196,31 @@ pub fn run_table(
         serde_json::from_str(&record).expect("run.json is JSON"),
     )
 }
+
+/// Exports the system `text` (see [`write_system`]) as an SSP package and runs the package
+/// in a temporary directory; returns the `columns` of its results and its run.json. A failed
+/// export or run panics with its stderr.
+pub fn run_through_ssp(text: &str, columns: &[&str]) -> (Vec<Vec<f64>>, serde_json::Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_system(dir.path(), text);
+    let package = dir.path().join("system.ssp");
+    let export = cosim(&[
+        "export-ssp",
+        file.to_str().unwrap(),
+        package.to_str().unwrap(),
+    ]);
+    assert!(export.status.success(), "{}", stderr(&export));
+    let out = dir.path().join("from-ssp");
+    let run = cosim(&[
+        "run",
+        package.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let record = std::fs::read_to_string(out.join("run.json")).expect("run.json");
+    (
+        rows(&out.join("results.csv"), columns),
+        serde_json::from_str(&record).expect("run.json is JSON"),
+    )
+}
