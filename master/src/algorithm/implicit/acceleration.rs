@@ -20,8 +20,11 @@ pub(super) enum Accelerator {
         initial: f64,
         /// The current omega.
         omega: f64,
-        /// The residual of the previous iteration of this step (weighted), if there was one.
-        last: Option<Vec<f64>>,
+        /// The weighted residual of this iteration and of the previous one.
+        residual: Vec<f64>,
+        last: Vec<f64>,
+        /// Whether `last` holds one of this step.
+        has_last: bool,
     },
     /// IQN-ILS.
     IqnIls(Box<IqnIls>),
@@ -35,7 +38,9 @@ impl Accelerator {
             Acceleration::Aitken { initial_relaxation } => Accelerator::Aitken {
                 initial: initial_relaxation,
                 omega: initial_relaxation,
-                last: None,
+                residual: vec![0.0; inputs],
+                last: vec![0.0; inputs],
+                has_last: false,
             },
             Acceleration::IqnIls {
                 initial_relaxation,
@@ -58,9 +63,10 @@ impl Accelerator {
             Accelerator::Aitken {
                 initial,
                 omega,
-                last,
+                has_last,
+                ..
             } => {
-                *last = None;
+                *has_last = false;
                 // As preCICE does: the step's first omega is the last one, capped.
                 *omega = omega.signum() * omega.abs().min(*initial);
             }
@@ -73,17 +79,20 @@ impl Accelerator {
     pub fn next(&mut self, x: &mut [f64], mapped: &[f64], weights: &[f64]) {
         match self {
             Accelerator::Constant { relaxation } => relax(x, mapped, *relaxation),
-            Accelerator::Aitken { omega, last, .. } => {
-                let residual: Vec<f64> = x
-                    .iter()
-                    .zip(mapped)
-                    .zip(weights)
-                    .map(|((x, h), w)| (h - x) * w)
-                    .collect();
-                if let Some(previous) = last.as_ref() {
+            Accelerator::Aitken {
+                omega,
+                residual,
+                last,
+                has_last,
+                ..
+            } => {
+                for (((r, x), h), w) in residual.iter_mut().zip(x.iter()).zip(mapped).zip(weights) {
+                    *r = (h - x) * w;
+                }
+                if *has_last {
                     // omega_k = -omega_{k-1} r_{k-1}.(r_k - r_{k-1}) / |r_k - r_{k-1}|^2
                     let (mut numerator, mut denominator) = (0.0, 0.0);
-                    for (now, before) in residual.iter().zip(previous) {
+                    for (now, before) in residual.iter().zip(last.iter()) {
                         let change = now - before;
                         numerator += before * change;
                         denominator += change * change;
@@ -93,7 +102,8 @@ impl Accelerator {
                     }
                 }
                 relax(x, mapped, *omega);
-                *last = Some(residual);
+                std::mem::swap(residual, last);
+                *has_last = true;
             }
             Accelerator::IqnIls(iqn) => iqn.next(x, mapped, weights),
         }
@@ -130,16 +140,29 @@ pub(super) struct IqnIls {
     reuse: usize,
     /// QR2 filter limit.
     filter: f64,
-    /// Differences of residuals (unweighted), newest first, with the step they came from.
-    residual_changes: Vec<(u64, Vec<f64>)>,
-    /// Differences of `H(x)`, matching `residual_changes`.
-    mapped_changes: Vec<Vec<f64>>,
-    /// The previous iterate of this step: its residual and `H(x)`.
-    previous: Option<(Vec<f64>, Vec<f64>)>,
+    /// The differences, newest first: the columns of `V` and `W`.
+    differences: Vec<Difference>,
+    /// This iteration's residual (unweighted), then its negative weighted form.
+    residual: Vec<f64>,
+    weighted: Vec<f64>,
+    /// The previous iterate of this step: its residual and `H(x)`, if there was one.
+    last_residual: Vec<f64>,
+    last_mapped: Vec<f64>,
+    has_last: bool,
     /// The current step's number.
     step: u64,
     /// The least-squares solver, reused.
     qr: FilteredQr,
+}
+
+/// One column pair of IQN-ILS.
+struct Difference {
+    /// The step it came from.
+    step: u64,
+    /// The change of the residual (unweighted): a column of `V`.
+    residual: Vec<f64>,
+    /// The change of `H(x)`: the matching column of `W`.
+    mapped: Vec<f64>,
 }
 
 impl IqnIls {
@@ -148,65 +171,63 @@ impl IqnIls {
             initial_relaxation,
             reuse,
             filter,
-            residual_changes: Vec::new(),
-            mapped_changes: Vec::new(),
-            previous: None,
+            differences: Vec::new(),
+            residual: vec![0.0; inputs],
+            weighted: vec![0.0; inputs],
+            last_residual: vec![0.0; inputs],
+            last_mapped: vec![0.0; inputs],
+            has_last: false,
             step: 0,
             qr: FilteredQr::new(inputs),
         }
     }
 
     fn start_step(&mut self) {
-        self.previous = None;
+        self.has_last = false;
     }
 
     fn end_step(&mut self) {
         self.step += 1;
         // Keep the differences of this step and of the `reuse` before it.
         let oldest = self.step.saturating_sub(self.reuse as u64 + 1);
-        let keep: Vec<bool> = self
-            .residual_changes
-            .iter()
-            .map(|(step, _)| *step >= oldest)
-            .collect();
-        retain_by(&mut self.residual_changes, &keep);
-        retain_by(&mut self.mapped_changes, &keep);
+        self.differences.retain(|d| d.step >= oldest);
     }
 
     fn next(&mut self, x: &mut [f64], mapped: &[f64], weights: &[f64]) {
-        let residual: Vec<f64> = mapped.iter().zip(x.iter()).map(|(h, x)| h - x).collect();
-        if let Some((last_residual, last_mapped)) = self.previous.take() {
-            let dr = residual.iter().zip(&last_residual).map(|(a, b)| a - b);
-            let dh = mapped.iter().zip(&last_mapped).map(|(a, b)| a - b);
-            self.residual_changes.insert(0, (self.step, dr.collect()));
-            self.mapped_changes.insert(0, dh.collect());
-            self.residual_changes.truncate(MAX_COLUMNS);
-            self.mapped_changes.truncate(MAX_COLUMNS);
+        for ((r, h), x) in self.residual.iter_mut().zip(mapped).zip(x.iter()) {
+            *r = h - x;
         }
-        self.previous = Some((residual.clone(), mapped.to_vec()));
-        if self.residual_changes.is_empty() {
+        if self.has_last {
+            let change =
+                |now: &[f64], before: &[f64]| now.iter().zip(before).map(|(a, b)| a - b).collect();
+            let difference = Difference {
+                step: self.step,
+                residual: change(&self.residual, &self.last_residual),
+                mapped: change(mapped, &self.last_mapped),
+            };
+            self.differences.insert(0, difference);
+            self.differences.truncate(MAX_COLUMNS);
+        }
+        self.last_residual.copy_from_slice(&self.residual);
+        self.last_mapped.copy_from_slice(mapped);
+        self.has_last = true;
+        if self.differences.is_empty() {
             relax(x, mapped, self.initial_relaxation);
             return;
         }
-        let columns = self.residual_changes.iter().map(|(_, column)| column);
+        let columns = self.differences.iter().map(|d| &d.residual);
         let kept = self.qr.factor(columns, weights, self.filter);
-        if !kept.iter().all(|k| *k) {
-            retain_by(&mut self.residual_changes, &kept);
-            retain_by(&mut self.mapped_changes, &kept);
+        let mut flags = kept.iter();
+        self.differences.retain(|_| *flags.next().unwrap_or(&true));
+        for ((w, r), weight) in self.weighted.iter_mut().zip(&self.residual).zip(weights) {
+            *w = -r * weight;
         }
-        let weighted: Vec<f64> = residual.iter().zip(weights).map(|(r, w)| -r * w).collect();
-        let alpha = self.qr.solve(&weighted);
+        let alpha = self.qr.solve(&self.weighted);
         x.copy_from_slice(mapped);
-        for (a, column) in alpha.iter().zip(&self.mapped_changes) {
-            for (x, d) in x.iter_mut().zip(column) {
+        for (a, difference) in alpha.iter().zip(&self.differences) {
+            for (x, d) in x.iter_mut().zip(&difference.mapped) {
                 *x += a * d;
             }
         }
     }
-}
-
-/// Keeps the items whose `keep` flag is set.
-fn retain_by<T>(items: &mut Vec<T>, keep: &[bool]) {
-    let mut flags = keep.iter();
-    items.retain(|_| *flags.next().unwrap_or(&true));
 }

@@ -66,6 +66,8 @@ pub struct Implicit {
     scale: Vec<f64>,
     /// 1 / the magnitude of each input, for the accelerations' norms.
     weights: Vec<f64>,
+    /// Each input's change `|H(x) - x|` over its magnitude in the last iteration.
+    relative: Vec<f64>,
     /// Slopes (input unit per s) for ramped inputs, and the order array they need.
     slopes: Vec<f64>,
     orders: Vec<i32>,
@@ -128,6 +130,7 @@ impl Implicit {
             mapped: vec![0.0; inputs],
             scale: vec![0.0; inputs],
             weights: vec![1.0; inputs],
+            relative: vec![0.0; inputs],
             slopes: Vec::new(),
             orders: Vec::new(),
             accelerator: Accelerator::new(settings.acceleration, inputs),
@@ -190,21 +193,18 @@ impl Implicit {
             }
             exchange.read_outputs(index, &instance)?;
         }
-        for index in 0..self.offsets.len() - 1 {
-            let inputs = self.offsets[index]..self.offsets[index + 1];
-            exchange.coupled_reals(index, &mut self.mapped[inputs]);
-        }
+        coupled_all(exchange, &self.offsets, &mut self.mapped);
         Ok(None)
     }
 
     /// The largest relative change `|H(x) - x| / magnitude` over the inputs, and which
-    /// input has it; also sets the weights to 1 / magnitude.
+    /// input has it; also sets each input's relative change and its weight, 1 / magnitude.
     fn residual(&mut self) -> (f64, usize) {
         let mut worst = (0.0, 0);
         for j in 0..self.x.len() {
             let magnitude = self.scale[j].max(self.mapped[j].abs());
             let change = (self.mapped[j] - self.x[j]).abs();
-            let relative = if magnitude > 0.0 {
+            self.relative[j] = if magnitude > 0.0 {
                 change / magnitude
             } else if change > 0.0 {
                 f64::INFINITY
@@ -216,11 +216,19 @@ impl Implicit {
             } else {
                 1.0
             };
-            if relative > worst.0 {
-                worst = (relative, j);
+            if self.relative[j] > worst.0 {
+                worst = (self.relative[j], j);
             }
         }
         worst
+    }
+}
+
+/// Every instance's connected Real inputs as the outputs read last give them, into the
+/// flat `values`, instance `i`'s at `offsets[i]..offsets[i + 1]`.
+fn coupled_all(exchange: &Exchange, offsets: &[usize], values: &mut [f64]) {
+    for (index, bounds) in offsets.windows(2).enumerate() {
+        exchange.coupled_reals(index, &mut values[bounds[0]..bounds[1]]);
     }
 }
 
@@ -241,10 +249,7 @@ impl CouplingAlgorithm for Implicit {
         }
         // The step starts from the inputs the outputs at `time` give, and guesses them for
         // its end too.
-        for index in 0..self.offsets.len() - 1 {
-            let inputs = self.offsets[index]..self.offsets[index + 1];
-            exchange.coupled_reals(index, &mut self.start[inputs]);
-        }
+        coupled_all(exchange, &self.offsets, &mut self.start);
         self.x.copy_from_slice(&self.start);
         self.accelerator.start_step();
         let mut iterations = 0;
@@ -294,8 +299,7 @@ impl CouplingAlgorithm for Implicit {
             self.accelerator
                 .next(&mut self.x, &self.mapped, &self.weights);
         }
-        self.statistics
-            .record_step(iterations, &self.x, &self.mapped, &self.scale);
+        self.statistics.record_step(iterations, &self.relative);
         for (scale, value) in self.scale.iter_mut().zip(&self.mapped) {
             *scale = scale.max(value.abs());
         }

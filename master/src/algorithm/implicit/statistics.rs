@@ -33,29 +33,20 @@ impl ImplicitStatistics {
         }
     }
 
-    /// A step accepted after `iterations`, with the last iterate `x`, its map `mapped` and
-    /// the inputs' magnitudes so far `scale`.
-    pub(super) fn record_step(
-        &mut self,
-        iterations: u32,
-        x: &[f64],
-        mapped: &[f64],
-        scale: &[f64],
-    ) {
+    /// A step accepted after `iterations`, with each input's relative change `relative` in
+    /// its last iteration.
+    pub(super) fn record_step(&mut self, iterations: u32, relative: &[f64]) {
         self.steps += 1;
         self.iterations += u64::from(iterations);
         self.max_iterations = self.max_iterations.max(iterations);
-        for (j, ((x, h), s)) in x.iter().zip(mapped).zip(scale).enumerate() {
-            let magnitude = s.max(h.abs());
-            let change = (h - x).abs();
-            let relative = if magnitude > 0.0 {
-                change / magnitude
-            } else {
-                0.0
-            };
-            self.last_residuals[j] = relative;
-            let largest = &mut self.final_residuals[j].1;
-            *largest = largest.max(relative);
+        for ((last, (_, largest)), &change) in self
+            .last_residuals
+            .iter_mut()
+            .zip(&mut self.final_residuals)
+            .zip(relative)
+        {
+            *last = change;
+            *largest = largest.max(change);
         }
     }
 
