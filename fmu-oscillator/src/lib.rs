@@ -227,14 +227,12 @@ impl Slave for Oscillator {
         order: i32,
         value: f64,
     ) -> Result<(), SlaveError> {
+        // The glue has checked that `vr` is an input, `order` >= 1 and `value` finite.
         match (vr, order) {
-            (vr::FORCE, 1) if value.is_finite() => {
+            (vr::FORCE, 1) => {
                 self.force_slope = value;
                 Ok(())
             }
-            (vr::FORCE, 1) => Err(SlaveError::new(format!(
-                "the slope of force must be finite, not {value} N/s"
-            ))),
             (vr::FORCE, _) => Err(SlaveError::new(format!(
                 "force takes a derivative of order 1 (a ramp over the step), not {order}"
             ))),

@@ -13,6 +13,10 @@
 //! Run with `cargo xtask bench master`. Usage:
 //! `coupling <Oscillator.fmu> [<beam-rig-coarse.toml>]`.
 
+// The master's tests' helpers, for their two-mass reference solution.
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -112,28 +116,19 @@ fn vr(system: &System, path: &str) -> Result<(usize, u32)> {
     Ok((index, scalar.value_reference))
 }
 
-/// x1, x2 of the undivided pair at `t` (s), by matrix exponential.
-fn exact(t: f64) -> (f64, f64) {
-    #[rustfmt::skip]
-    let a = nalgebra::Matrix4::new(
-        0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-        -(K1 + KC) / M1, KC / M1, 0.0, 0.0,
-        KC / M2, -(K2 + KC) / M2, 0.0, 0.0,
-    );
-    let mut phi = (a * (t / 4096.0)).exp();
-    for _ in 0..12 {
-        phi = phi * phi;
-    }
-    let y = phi * nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0);
-    (y[0], y[1])
-}
+/// The undivided pair, the tests' reference.
+const PAIR: common::TwoMasses = common::TwoMasses {
+    masses: (M1, M2),
+    springs: (K1, K2),
+    coupling: KC,
+    dampers: (0.0, 0.0),
+};
 
 /// The largest deviation of traced (x1, x2) from the exact solution.
 fn error(rows: &[(f64, Vec<f64>)]) -> f64 {
     rows.iter()
         .map(|(t, x)| {
-            let (x1, x2) = exact(*t);
+            let (x1, x2) = PAIR.exact(*t);
             (x[0] - x1).abs().max((x[1] - x2).abs())
         })
         .fold(0.0, f64::max)

@@ -4,10 +4,10 @@
 //! A cache entry is the whole [`FlowSimulation`] after its warm-up, in a file named by a
 //! 64-bit FNV-1a hash of everything the warmed-up flow depends on: the settings (geometry,
 //! grid, fluid, the parts' spans, Mach limit, subgrid model, turbulence), the initial
-//! kinematics, the start time, the warm-up time, this crate's version and [`FORMAT`]. The file repeats the
-//! hashed key, so a hash collision reads as a miss, not as a wrong flow. Files are written
-//! to a temporary name and renamed, so a crashed or concurrent run never leaves a half
-//! file under an entry's name.
+//! kinematics, the start time, the warm-up time, this crate's version and [`FORMAT`]. The
+//! file repeats the hashed key, so a hash collision reads as a miss, not as a wrong flow.
+//! Files are written to a temporary name and renamed, so a crashed or concurrent run never
+//! leaves a half file under an entry's name.
 //!
 //! Bump [`FORMAT`] whenever a change to the solver changes its results: an old entry would
 //! otherwise hand the new code the old code's flow.
