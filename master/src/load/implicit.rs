@@ -55,16 +55,12 @@ pub(super) fn resolve_implicit(
         Some(n) if (0..=10_000).contains(&n) => Some(n as usize),
         Some(n) => return Err(format!("[implicit] reuse = {n} must be in 0..=10000")),
     };
-    let acceleration = match &file.acceleration {
-        Some(name) => Acceleration::from_parts(name, file.relaxation, reuse, file.filter),
-        None => Acceleration::from_parts(
-            default.acceleration.name(),
-            file.relaxation,
-            reuse,
-            file.filter,
-        ),
-    }
-    .map_err(|e| format!("[implicit] {e}"))?;
+    let name = file
+        .acceleration
+        .as_deref()
+        .unwrap_or(default.acceleration.name());
+    let acceleration = Acceleration::from_parts(name, file.relaxation, reuse, file.filter)
+        .map_err(|e| format!("[implicit] {e}"))?;
     let waveform = match &file.waveform {
         Some(text) => text.parse::<Waveform>()?,
         None => default.waveform,
