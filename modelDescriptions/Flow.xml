@@ -71,6 +71,9 @@
     <ScalarVariable name="smagorinsky" valueReference="6" description="Smagorinsky constant of the subgrid model (0: none)" causality="parameter" variability="fixed">
       <Real min="0" max="0.5" start="0.1"/>
     </ScalarVariable>
+    <ScalarVariable name="hybrid_share" valueReference="19" description="Share of the non-equilibrium stress taken from central differences of the velocity (hybrid recursive regularized collision; 0: none, -1: the configuration's default)" causality="parameter" variability="fixed">
+      <Real min="-1" max="1" start="-1"/>
+    </ScalarVariable>
     <ScalarVariable name="domain_upstream" valueReference="7" description="Domain length ahead of the reference point (0: the configuration's default)" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
     </ScalarVariable>
@@ -179,7 +182,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="35" dependencies="" dependenciesKind=""/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
       <Unknown index="37" dependencies="" dependenciesKind=""/>
       <Unknown index="38" dependencies="" dependenciesKind=""/>
@@ -188,9 +190,9 @@
       <Unknown index="41" dependencies="" dependenciesKind=""/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
+      <Unknown index="44" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="35"/>
       <Unknown index="36"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
@@ -199,6 +201,7 @@
       <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
+      <Unknown index="44"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -65,12 +65,13 @@ DRAG_COEFFICIENT = 0.32
 # (m) is the body's 2D drag per metre over the dynamic pressure at the design state (40.31
 # m/s, wing angle 0, design pose, the default grid: 75 mm refined three times, open top) and
 # WING_DRAG_AREA (m^2) the wing's drag there over its span, corrected to that finite span,
-# both as `cargo xtask flow-grid 0.075:3` prints them: measured 2026-12-24 at commit 32b3524
-# (1.5 s developing, 3 s averaged; the standard error of the body's drag is 2.6 % from its
-# 0.5 s means). Under the free-slip ceiling of before, the whole profile's D'/q was 1.1380 m
-# (2026-12-13), 9 % more: the ceiling's blockage.
-DRAG_AREA_PER_METRE_2D = 1.0291
-WING_DRAG_AREA = 0.0087
+# both as `cargo xtask flow-grid 0.075:3` prints them: measured 2026-12-25 with the car's hybrid
+# collision (share 0.01; 1.5 s developing, 3 s averaged; the standard error of the body's drag is
+# 4.1 % from its 0.5 s means). With the plain regularized collision (commit 32b3524, 2026-12-24)
+# the body's D'/q was 1.0291 m and the wing's drag area 0.0087 m^2; under the free-slip ceiling
+# of before that, the whole profile's D'/q was 1.1380 m (2026-12-13).
+DRAG_AREA_PER_METRE_2D = 1.1888
+WING_DRAG_AREA = 0.0308
 EFFECTIVE_WIDTH = round((DRAG_COEFFICIENT * FRONTAL_AREA - WING_DRAG_AREA) / DRAG_AREA_PER_METRE_2D, 3)
 
 # ---------------------------------------------------------------------------------------------

@@ -42,6 +42,9 @@ pub struct FlowParameters {
     pub max_speed: f64,
     /// Smagorinsky constant.
     pub smagorinsky: f64,
+    /// Share of the non-equilibrium stress from the velocity's central differences; -1: the
+    /// configuration's default.
+    pub hybrid_share: f64,
     /// Domain length ahead of the reference point (m; 0: default).
     pub domain_upstream: f64,
     /// Domain length behind the reference point (m; 0: default).
@@ -102,6 +105,9 @@ pub mod start {
     pub const MAX_SPEED: f64 = 0.0;
     /// `smagorinsky`.
     pub const SMAGORINSKY: f64 = DEFAULT_SMAGORINSKY;
+    /// `hybrid_share`: the configuration's default (the car's
+    /// [`flow_solver::geometry::car::HYBRID_SHARE`], none for the beam).
+    pub const HYBRID_SHARE: f64 = -1.0;
     /// `domain_upstream`, `domain_downstream`, `domain_below`, `domain_above` (m): the
     /// configuration's defaults.
     pub const DOMAIN: f64 = 0.0;
@@ -181,6 +187,7 @@ impl Default for FlowParameters {
             mach_limit: start::MACH_LIMIT,
             max_speed: start::MAX_SPEED,
             smagorinsky: start::SMAGORINSKY,
+            hybrid_share: start::HYBRID_SHARE,
             domain_upstream: start::DOMAIN,
             domain_downstream: start::DOMAIN,
             domain_below: start::DOMAIN,

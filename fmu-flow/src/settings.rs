@@ -77,6 +77,16 @@ impl FlowParameters {
             }
         };
         let spans = self.spans(geometry.span, geometry.wing)?;
+        let hybrid_share = if self.hybrid_share == -1.0 {
+            geometry.default_hybrid_share
+        } else if (0.0..=1.0).contains(&self.hybrid_share) {
+            self.hybrid_share
+        } else {
+            return Err(SlaveError::new(format!(
+                "hybrid_share = {} is invalid: must be -1 (the configuration's default) or 0 to 1",
+                self.hybrid_share
+            )));
+        };
         Ok(FlowSettings {
             geometry,
             resolution,
@@ -87,6 +97,7 @@ impl FlowParameters {
             mach_limit: self.mach_limit,
             fastest_speed,
             smagorinsky: self.smagorinsky,
+            hybrid_share,
             turbulence: (self.turbulence_intensity, self.turbulence_length),
         })
     }
@@ -130,6 +141,35 @@ mod tests {
         assert_eq!(corrected(car(0.0, 0.0, 0.0)), Some(wing_span));
         assert_eq!(corrected(car(0.8, 0.0, 0.0)), Some(0.8));
         assert_eq!(corrected(car(0.0, 0.0, 1.1)), Some(1.1));
+    }
+
+    #[test]
+    fn the_hybrid_share_is_the_configurations_unless_given_and_out_of_range_is_refused() {
+        let share = |configuration: &str, hybrid_share: f64| {
+            let params = FlowParameters {
+                configuration: configuration.into(),
+                hybrid_share,
+                ..FlowParameters::default()
+            };
+            let k = Kinematics {
+                speed: 40.0,
+                ..Kinematics::default()
+            };
+            params
+                .settings(&k, &source_resources())
+                .map(|settings| settings.hybrid_share)
+        };
+        assert_eq!(
+            share("car", -1.0).unwrap(),
+            flow_solver::geometry::car::HYBRID_SHARE
+        );
+        assert_eq!(share("beam", -1.0).unwrap(), 0.0);
+        assert_eq!(share("car", 0.0).unwrap(), 0.0);
+        assert_eq!(share("beam", 0.2).unwrap(), 0.2);
+        for bad in [-0.5, 1.5] {
+            let message = share("car", bad).unwrap_err().to_string();
+            assert!(message.contains("hybrid_share"), "{message}");
+        }
     }
 
     #[test]

@@ -54,6 +54,8 @@ pub mod vr {
     pub const SPAN_BODY: u32 = 17;
     /// `span_wing`.
     pub const SPAN_WING: u32 = 18;
+    /// `hybrid_share`.
+    pub const HYBRID_SHARE: u32 = 19;
     /// `speed`.
     pub const SPEED: u32 = 100;
     /// `accel`.
@@ -155,6 +157,11 @@ pub(crate) const VARIABLES: &[V] = &[
         .min(0.0)
         .max(MAX_SMAGORINSKY)
         .start(start::SMAGORINSKY),
+    V::real_parameter("hybrid_share", vr::HYBRID_SHARE, |s| s.params.hybrid_share, |s, v| s.params.hybrid_share = v)
+        .describe("Share of the non-equilibrium stress taken from central differences of the velocity (hybrid recursive regularized collision; 0: none, -1: the configuration's default)")
+        .min(-1.0)
+        .max(1.0)
+        .start(start::HYBRID_SHARE),
     V::real_parameter("domain_upstream", vr::DOMAIN_UPSTREAM, |s| s.params.domain_upstream, |s, v| s.params.domain_upstream = v)
         .describe("Domain length ahead of the reference point (0: the configuration's default)")
         .unit("m")

@@ -131,7 +131,41 @@ pub const WALL_MAGIC: f64 = 3.0 / 16.0;
 /// force `(fx, fy)` (lattice units) and returns the post-collision populations and moments.
 #[inline]
 pub fn collide(f: &[f64; 9], relaxation: Relaxation, force: (f64, f64)) -> ([f64; 9], Moments) {
-    let state = CellState::of(f, relaxation, force);
+    relax(&CellState::of(f, relaxation, force), force)
+}
+
+/// [`collide`] with the hybrid recursive regularized stress of Jacob, Malaspinas & Sagaut
+/// (2018, J. Turbulence 19:1051): the share `hybrid` of the non-equilibrium stress is the
+/// viscous stress `-(2/3) rho tau S` of the strain rate `strain` = `[du/dx, dv/dy, (du/dy +
+/// dv/dx) / 2]` (per cell and step) from central differences of the velocity, the rest the
+/// populations' own.
+///
+/// Why: at air's viscosity tau is within 1e-4 of 1/2, where the regularized collision
+/// returns the non-equilibrium stress with its sign flipped and barely damped; a stress
+/// pattern that alternates from cell to cell (a checkerboard, which walls and refinement
+/// interfaces send out) then lives on. Central differences do not see such a pattern, so the
+/// blend damps it by `1 - hybrid` per step, and leaves the viscous stress of a resolved flow,
+/// which both estimates agree on, as it is.
+#[inline]
+pub fn collide_hybrid(
+    f: &[f64; 9],
+    relaxation: Relaxation,
+    force: (f64, f64),
+    strain: [f64; 3],
+    hybrid: f64,
+) -> ([f64; 9], Moments) {
+    let mut state = CellState::of(f, relaxation, force);
+    let scale = hybrid * (-2.0 / 3.0) * state.moments.rho * state.tau;
+    for (component, s) in state.stress.iter_mut().zip(strain) {
+        *component = (1.0 - hybrid) * *component + scale * s;
+    }
+    relax(&state, force)
+}
+
+/// The regularized relaxation of a cell whose moments, stress and relaxation time `state`
+/// holds.
+#[inline]
+fn relax(state: &CellState, force: (f64, f64)) -> ([f64; 9], Moments) {
     let omega = 1.0 / state.tau;
     let Moments { ux, uy, .. } = state.moments;
     let [pxx, pyy, pxy] = state.stress;

@@ -72,11 +72,15 @@ pub(crate) struct Params {
     smagorinsky: f32,
     /// Body force per unit volume (lattice units).
     force: (f32, f32),
+    /// The share of the non-equilibrium stress taken from the velocity's finite differences
+    /// ([`crate::lattice::Lattice::hybrid_share`]); 0: all from the populations.
+    hybrid: f32,
 }
 
 impl Params {
-    /// The `f32` settings of `relaxation` under the body force `force` (lattice units).
-    pub(crate) fn new(relaxation: Relaxation, force: (f64, f64)) -> Self {
+    /// The `f32` settings of `relaxation` under the body force `force` (lattice units), with
+    /// the share `hybrid` of the stress from finite differences.
+    pub(crate) fn new(relaxation: Relaxation, force: (f64, f64), hybrid: f64) -> Self {
         let c = relaxation.smagorinsky;
         Self {
             tau: relaxation.tau as f32,
@@ -84,7 +88,13 @@ impl Params {
             omega: (1.0 / relaxation.tau) as f32,
             smagorinsky: (18.0 * std::f64::consts::SQRT_2 * c * c) as f32,
             force: (force.0 as f32, force.1 as f32),
+            hybrid: hybrid as f32,
         }
+    }
+
+    /// Whether part of the stress comes from finite differences.
+    pub(crate) fn has_hybrid(&self) -> bool {
+        self.hybrid > 0.0
     }
 
     /// Whether the subgrid model is on.
@@ -111,18 +121,71 @@ pub(crate) struct RowOut<'a> {
     pub(crate) uy: &'a mut [f32],
 }
 
+/// The velocity field of the step before, around one row, for the hybrid stress's central
+/// differences: `ux[below + x]` is the velocity x of cell `x` in the row below, and so on.
+#[derive(Clone, Copy)]
+pub(crate) struct Neighbourhood<'a> {
+    /// Velocity x of every cell, before the step (lattice units).
+    pub(crate) ux: &'a [f32],
+    /// Velocity y of every cell, before the step.
+    pub(crate) uy: &'a [f32],
+    /// Index of the row's first cell.
+    pub(crate) row: usize,
+    /// Index of the first cell of the row below (periodically).
+    pub(crate) below: usize,
+    /// Index of the first cell of the row above (periodically).
+    pub(crate) above: usize,
+}
+
+impl Neighbourhood<'_> {
+    /// The strain rate `[du/dx, dv/dy, (du/dy + dv/dx) / 2]` of cells `x..x + CHUNK` of the
+    /// row by central differences (per cell and step); every axis neighbour must hold a
+    /// current velocity.
+    #[inline(always)]
+    fn strain_chunk(&self, x: usize, strain: &mut [[f32; CHUNK]; 3]) {
+        for i in 0..CHUNK {
+            let s = self.strain_at(x + i);
+            for (component, value) in strain.iter_mut().zip(s) {
+                component[i] = value;
+            }
+        }
+    }
+
+    /// The strain rate of cell `x` of the row, as [`Self::strain_chunk`] computes it.
+    #[inline(always)]
+    pub(crate) fn strain_at(&self, x: usize) -> [f32; 3] {
+        let (ux, uy) = (self.ux, self.uy);
+        let (left, right) = (self.row + x - 1, self.row + x + 1);
+        let (down, up) = (self.below + x, self.above + x);
+        [
+            0.5 * (ux[right] - ux[left]),
+            0.5 * (uy[up] - uy[down]),
+            0.25 * ((ux[up] - ux[down]) + (uy[right] - uy[left])),
+        ]
+    }
+}
+
 /// Streams and collides a run of `len` cells starting at column `x0` of a row: direction `q`
 /// of the run is read from `source[starts[q]..starts[q] + len]` (the neighbours the run pulls
-/// from, contiguous within their row).
-pub(crate) type RunKernel = fn(&[f32], &[usize; 9], &mut RowOut, usize, usize, &Params);
+/// from, contiguous within their row); the velocities around the row feed the hybrid stress.
+pub(crate) type RunKernel =
+    fn(&[f32], &[usize; 9], &mut RowOut, usize, usize, &Params, &Neighbourhood);
 
 /// The run kernel for `params`, with the zero terms compiled out.
 pub(crate) fn run_kernel(params: &Params) -> RunKernel {
-    match (params.has_smagorinsky(), params.has_force()) {
-        (true, true) => stream_collide_run::<true, true>,
-        (true, false) => stream_collide_run::<true, false>,
-        (false, true) => stream_collide_run::<false, true>,
-        (false, false) => stream_collide_run::<false, false>,
+    match (
+        params.has_smagorinsky(),
+        params.has_force(),
+        params.has_hybrid(),
+    ) {
+        (true, true, false) => stream_collide_run::<true, true, false>,
+        (true, false, false) => stream_collide_run::<true, false, false>,
+        (false, true, false) => stream_collide_run::<false, true, false>,
+        (false, false, false) => stream_collide_run::<false, false, false>,
+        (true, true, true) => stream_collide_run::<true, true, true>,
+        (true, false, true) => stream_collide_run::<true, false, true>,
+        (false, true, true) => stream_collide_run::<false, true, true>,
+        (false, false, true) => stream_collide_run::<false, false, true>,
     }
 }
 
@@ -136,24 +199,33 @@ pub(crate) fn run_kernel(params: &Params) -> RunKernel {
     "x86_64+avx512f+avx512bw+avx512dq+avx512vl+avx2+fma",
     "x86_64+avx2+fma"
 ))]
-fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool>(
+fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID: bool>(
     source: &[f32],
     starts: &[usize; 9],
     out: &mut RowOut,
     x0: usize,
     len: usize,
     params: &Params,
+    around: &Neighbourhood,
 ) {
     let nx = out.rho.len();
     let mut f: Chunk = [[0.0; CHUNK]; 9];
     let mut post: Chunk = [[0.0; CHUNK]; 9];
     let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
+    let mut strain = [[0.0f32; CHUNK]; 3];
     if len < CHUNK {
         // A run shorter than a chunk, padded with rest populations (zero deviations).
         for (direction, &start) in f.iter_mut().zip(starts) {
             direction[..len].copy_from_slice(&source[start..start + len]);
         }
-        collide_chunk::<SMAGORINSKY, FORCED>(&f, &mut post, &mut moments, params);
+        if HYBRID {
+            for i in 0..len {
+                for (component, value) in strain.iter_mut().zip(around.strain_at(x0 + i)) {
+                    component[i] = value;
+                }
+            }
+        }
+        collide_chunk::<SMAGORINSKY, FORCED, HYBRID>(&f, &strain, &mut post, &mut moments, params);
         for (q, direction) in post.iter().enumerate() {
             out.populations[q * nx + x0..q * nx + x0 + len].copy_from_slice(&direction[..len]);
         }
@@ -172,8 +244,11 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool>(
         for (direction, &start) in f.iter_mut().zip(starts) {
             direction.copy_from_slice(&source[start + offset..start + offset + CHUNK]);
         }
-        collide_chunk::<SMAGORINSKY, FORCED>(&f, &mut post, &mut moments, params);
         let x = x0 + offset;
+        if HYBRID {
+            around.strain_chunk(x, &mut strain);
+        }
+        collide_chunk::<SMAGORINSKY, FORCED, HYBRID>(&f, &strain, &mut post, &mut moments, params);
         for (q, direction) in post.iter().enumerate() {
             out.populations[q * nx + x..q * nx + x + CHUNK].copy_from_slice(direction);
         }
@@ -193,18 +268,22 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool>(
 /// Collides the [`CHUNK`] cells of `f` (deviations) into `post`, with their density and
 /// velocity (x, y) in `moments`.
 ///
-/// `SMAGORINSKY` and `FORCED` must match [`Params::has_smagorinsky`] and [`Params::has_force`]:
-/// they drop the work of the terms that are zero.
+/// `SMAGORINSKY`, `FORCED` and `HYBRID` must match [`Params::has_smagorinsky`],
+/// [`Params::has_force`] and [`Params::has_hybrid`]: they drop the work of the terms that are
+/// zero. `strain` is each cell's finite-difference strain rate, read only under `HYBRID`.
 #[inline(always)]
-fn collide_chunk<const SMAGORINSKY: bool, const FORCED: bool>(
+fn collide_chunk<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID: bool>(
     f: &Chunk,
+    strain: &[[f32; CHUNK]; 3],
     post: &mut Chunk,
     moments: &mut ChunkMoments,
     params: &Params,
 ) {
     for i in 0..CHUNK {
         let d = std::array::from_fn(|q| f[q][i]);
-        let (values, cell_moments) = collide_cell::<SMAGORINSKY, FORCED>(d, params);
+        let cell_strain = [strain[0][i], strain[1][i], strain[2][i]];
+        let (values, cell_moments) =
+            collide_cell::<SMAGORINSKY, FORCED, HYBRID>(d, cell_strain, params);
         for (direction, value) in post.iter_mut().zip(values) {
             direction[i] = flush_tiny(value);
         }
@@ -215,10 +294,12 @@ fn collide_chunk<const SMAGORINSKY: bool, const FORCED: bool>(
 }
 
 /// The regularized collision of one cell on deviations `d` from the weights: returns the
-/// post-collision deviations and (density, velocity x, velocity y).
+/// post-collision deviations and (density, velocity x, velocity y). Under `HYBRID` the stress
+/// blends in `-(2/3) rho tau strain` ([`crate::collision::collide_hybrid`]).
 #[inline(always)]
-fn collide_cell<const SMAGORINSKY: bool, const FORCED: bool>(
+fn collide_cell<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID: bool>(
     d: [f32; 9],
+    strain: [f32; 3],
     params: &Params,
 ) -> ([f32; 9], [f32; 3]) {
     let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = d;
@@ -252,8 +333,24 @@ fn collide_cell<const SMAGORINSKY: bool, const FORCED: bool>(
         let norm = (pxx * pxx + pyy * pyy + 2.0 * pxy * pxy).sqrt();
         let tau =
             0.5 * (params.tau + (params.tau_squared + params.smagorinsky * norm * inv_rho).sqrt());
+        if HYBRID {
+            blend_stress(
+                [&mut pxx, &mut pyy, &mut pxy],
+                strain,
+                rho * tau,
+                params.hybrid,
+            );
+        }
         1.0 / tau
     } else {
+        if HYBRID {
+            blend_stress(
+                [&mut pxx, &mut pyy, &mut pxy],
+                strain,
+                rho * params.tau,
+                params.hybrid,
+            );
+        }
         params.omega
     };
     let keep = 1.0 - omega;
@@ -304,6 +401,16 @@ fn collide_cell<const SMAGORINSKY: bool, const FORCED: bool>(
         ],
         [rho, ux, uy],
     )
+}
+
+/// Replaces the share `hybrid` of the stress `p` (from the populations) by the viscous stress
+/// `-(2/3) rho tau S` of the finite-difference strain rate `S`; `rho_tau` is `rho tau`.
+#[inline(always)]
+fn blend_stress(p: [&mut f32; 3], strain: [f32; 3], rho_tau: f32, hybrid: f32) {
+    let scale = hybrid * (-2.0 / 3.0) * rho_tau;
+    for (component, s) in p.into_iter().zip(strain) {
+        *component = (1.0 - hybrid) * *component + scale * s;
+    }
 }
 
 /// The parts of the post-collision deviations `f_eq - w + (1 - omega) f_neq + S` common to
@@ -377,7 +484,7 @@ impl<const FORCED: bool> Rebuild<FORCED> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::{WEIGHTS, collide, equilibrium};
+    use crate::collision::{WEIGHTS, collide, collide_hybrid, equilibrium};
 
     /// A small deterministic generator (xorshift64*) of numbers in [-1, 1).
     struct Noise(u64);
@@ -409,26 +516,42 @@ mod tests {
         f
     }
 
-    /// Worst relative difference between the `f32` kernel and `collide` over random cells.
-    fn worst_difference(relaxation: Relaxation, force: (f64, f64)) -> f64 {
-        let params = Params::new(relaxation, force);
+    /// Worst relative difference between the `f32` kernel and `collide` (or, with a hybrid
+    /// share, `collide_hybrid` on random strain rates) over random cells.
+    fn worst_difference(relaxation: Relaxation, force: (f64, f64), hybrid: f64) -> f64 {
+        let params = Params::new(relaxation, force, hybrid);
         let mut noise = Noise(0x9e37_79b9_7f4a_7c15);
         let mut worst: f64 = 0.0;
         // 2048 cells, whatever the chunk size.
         for _ in 0..2048 / CHUNK {
             let before = random_chunk(&mut noise);
+            let strain: [[f32; CHUNK]; 3] =
+                std::array::from_fn(|_| std::array::from_fn(|_| (2e-3 * noise.next()) as f32));
             let mut after: Chunk = [[0.0; CHUNK]; 9];
             let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
-            let fast = match (params.has_smagorinsky(), params.has_force()) {
-                (true, true) => collide_chunk::<true, true>,
-                (true, false) => collide_chunk::<true, false>,
-                (false, true) => collide_chunk::<false, true>,
-                (false, false) => collide_chunk::<false, false>,
+            let fast = match (
+                params.has_smagorinsky(),
+                params.has_force(),
+                params.has_hybrid(),
+            ) {
+                (true, true, false) => collide_chunk::<true, true, false>,
+                (true, false, false) => collide_chunk::<true, false, false>,
+                (false, true, false) => collide_chunk::<false, true, false>,
+                (false, false, false) => collide_chunk::<false, false, false>,
+                (true, true, true) => collide_chunk::<true, true, true>,
+                (true, false, true) => collide_chunk::<true, false, true>,
+                (false, true, true) => collide_chunk::<false, true, true>,
+                (false, false, true) => collide_chunk::<false, false, true>,
             };
-            fast(&before, &mut after, &mut moments, &params);
+            fast(&before, &strain, &mut after, &mut moments, &params);
             for i in 0..CHUNK {
                 let f: [f64; 9] = std::array::from_fn(|q| before[q][i] as f64 + WEIGHTS[q]);
-                let (post, exact) = collide(&f, relaxation, force);
+                let (post, exact) = if hybrid > 0.0 {
+                    let s = std::array::from_fn(|c| strain[c][i] as f64);
+                    collide_hybrid(&f, relaxation, force, s, hybrid)
+                } else {
+                    collide(&f, relaxation, force)
+                };
                 for q in 0..9 {
                     let fast = after[q][i] as f64 + WEIGHTS[q];
                     worst = worst.max((fast - post[q]).abs() / post[q]);
@@ -457,7 +580,7 @@ mod tests {
             ((1e-4, -2e-4), 3 * CHUNK - 5),
             ((1e-4, -2e-4), CHUNK - 3),
         ] {
-            let params = Params::new(relaxation, force);
+            let params = Params::new(relaxation, force, 0.0);
             let mut noise = Noise(0x2545_f491_4f6c_dd1d);
             let chunks: Vec<Chunk> = (0..3).map(|_| random_chunk(&mut noise)).collect();
             // One row of `nx` cells whose direction q is the chunks' direction q, end to end.
@@ -482,14 +605,34 @@ mod tests {
                 ux: &mut ux,
                 uy: &mut uy,
             };
-            run_kernel(&params)(&source, &starts, &mut out, x0, len, &params);
+            let around = Neighbourhood {
+                ux: &[],
+                uy: &[],
+                row: 0,
+                below: 0,
+                above: 0,
+            };
+            run_kernel(&params)(&source, &starts, &mut out, x0, len, &params, &around);
             for (c, chunk) in chunks.iter().enumerate() {
                 let mut post: Chunk = [[0.0; CHUNK]; 9];
                 let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
+                let strain = [[0.0; CHUNK]; 3];
                 if params.has_force() {
-                    collide_chunk::<true, true>(chunk, &mut post, &mut moments, &params);
+                    collide_chunk::<true, true, false>(
+                        chunk,
+                        &strain,
+                        &mut post,
+                        &mut moments,
+                        &params,
+                    );
                 } else {
-                    collide_chunk::<true, false>(chunk, &mut post, &mut moments, &params);
+                    collide_chunk::<true, false, false>(
+                        chunk,
+                        &strain,
+                        &mut post,
+                        &mut moments,
+                        &params,
+                    );
                 }
                 for i in 0..CHUNK.min(len.saturating_sub(c * CHUNK)) {
                     let x = x0 + c * CHUNK + i;
@@ -509,10 +652,15 @@ mod tests {
         for smagorinsky in [0.0, 0.1, 0.17] {
             for force in [(0.0, 0.0), (1e-4, -2e-4)] {
                 for tau in [0.52, 0.8] {
-                    let relaxation = Relaxation { tau, smagorinsky };
-                    let worst = worst_difference(relaxation, force);
-                    println!("{relaxation:?} {force:?}: worst {worst:.2e}");
-                    assert!(worst < 1e-6, "{relaxation:?} {force:?}: {worst:.2e}");
+                    for hybrid in [0.0, 0.05] {
+                        let relaxation = Relaxation { tau, smagorinsky };
+                        let worst = worst_difference(relaxation, force, hybrid);
+                        println!("{relaxation:?} {force:?} hybrid {hybrid}: worst {worst:.2e}");
+                        assert!(
+                            worst < 1e-6,
+                            "{relaxation:?} {force:?} {hybrid}: {worst:.2e}"
+                        );
+                    }
                 }
             }
         }

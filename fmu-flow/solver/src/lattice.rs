@@ -55,10 +55,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::{Body, Shape, segment_crossing};
 use crate::collision::{
-    Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, collide_at_wall, equilibrium,
-    moving_wall_term, stress_part,
+    Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, collide_at_wall, collide_hybrid,
+    equilibrium, moving_wall_term, stress_part,
 };
-use crate::kernel::{Params, RowOut, flush_tiny, run_kernel};
+use crate::kernel::{Neighbourhood, Params, RowOut, flush_tiny, run_kernel};
 use crate::links::{Link, LinkTable};
 use crate::sponge::Sponge;
 use crate::units::LATTICE_SOUND_SPEED;
@@ -165,6 +165,12 @@ pub struct Lattice {
     /// How the fluid nodes with links into bodies collide.
     #[serde(default)]
     pub wall_collision: WallCollision,
+    /// The share of the non-equilibrium stress that the collision takes from central
+    /// differences of the velocity instead of the populations (hybrid recursive regularized,
+    /// [`crate::collision::collide_hybrid`]); 0: all from the populations. Only cells whose
+    /// four axis neighbours are open take it: a wall's has no velocity to difference.
+    #[serde(default)]
+    pub hybrid_share: f64,
     /// Links into bodies, by cell and incoming direction.
     links: LinkTable,
     /// Scratch list of the cells a moving body left, kept to avoid allocating every move.
@@ -192,6 +198,10 @@ pub struct Lattice {
     /// Under [`WallCollision::Rebuilt`]: each body's mass exchange in the step (scratch).
     #[serde(skip)]
     body_mass: Vec<wall_rebuild::BodyMass>,
+    /// With a hybrid share: the velocity (x, y) of every cell before the step, which the
+    /// step's central differences read while it overwrites `ux` and `uy` (scratch).
+    #[serde(skip)]
+    previous_velocity: (Vec<f32>, Vec<f32>),
 }
 
 /// How the fluid nodes next to a body (those with links into it) get the populations that
@@ -254,6 +264,8 @@ impl Lattice {
             row_crossings: Vec::new(),
             wall_rebuilds: Vec::new(),
             body_mass: Vec::new(),
+            hybrid_share: 0.0,
+            previous_velocity: (Vec::new(), Vec::new()),
         }
     }
 
@@ -556,6 +568,29 @@ impl Lattice {
         &self.cells
     }
 
+    /// Sets the density and velocity reported for `(x, y)` to those of its populations as
+    /// they stand (lattice units): a refinement block's ghost cell, once its parent has filled
+    /// it, so that central differences next to it read a current velocity.
+    pub(crate) fn refresh_moments(&mut self, x: usize, y: usize) {
+        let nx = self.nx;
+        let d: [f64; 9] = std::array::from_fn(|q| self.populations[(y * 9 + q) * nx + x] as f64);
+        let rho = 1.0 + d.iter().sum::<f64>();
+        let (mut jx, mut jy) = (0.0, 0.0);
+        for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
+            jx += cx as f64 * d[q];
+            jy += cy as f64 * d[q];
+        }
+        self.set_moments(
+            x,
+            y,
+            Moments {
+                rho,
+                ux: jx / rho,
+                uy: jy / rho,
+            },
+        );
+    }
+
     /// Overwrites the density and velocity reported for `(x, y)` (lattice units).
     pub(crate) fn set_moments(&mut self, x: usize, y: usize, moments: Moments) {
         let cell = y * self.nx + x;
@@ -646,6 +681,11 @@ impl Lattice {
         if self.scratch.len() != self.populations.len() {
             self.scratch = vec![0.0; self.populations.len()];
         }
+        if self.hybrid_share > 0.0 {
+            let (ux, uy) = &mut self.previous_velocity;
+            ux.clone_from(&self.ux);
+            uy.clone_from(&self.uy);
+        }
         let nx = self.nx;
         let context = StepContext {
             source: &self.populations,
@@ -659,6 +699,11 @@ impl Lattice {
             walls: self.wall_collision,
             wall_rebuilds: &[],
             body_mass: &[],
+            hybrid: (self.hybrid_share > 0.0).then_some(Hybrid {
+                share: self.hybrid_share,
+                ux: &self.previous_velocity.0,
+                uy: &self.previous_velocity.1,
+            }),
         };
         let parallel = self.cells.len() >= PARALLEL_CELLS;
         let context = if self.wall_collision == WallCollision::Rebuilt {
@@ -677,7 +722,7 @@ impl Lattice {
         } else {
             context
         };
-        let params = Params::new(self.relaxation, self.force);
+        let params = Params::new(self.relaxation, self.force, self.hybrid_share);
         let kernel = run_kernel(&params);
         let runs = &self.runs;
         let update_row = |(y, ((populations, rho), (ux, uy))): RowSlices| {
@@ -688,6 +733,7 @@ impl Lattice {
                 uy,
             };
             let mut x = 0;
+            let around = context.neighbourhood(y);
             for &(x0, x1) in &runs[y] {
                 context.general_cells(&mut out, y, x..x0);
                 kernel(
@@ -697,6 +743,7 @@ impl Lattice {
                     x0,
                     x1 - x0,
                     &params,
+                    &around,
                 );
                 x = x1;
             }
@@ -971,9 +1018,56 @@ struct StepContext<'a> {
     /// in the link table's order, and each body's mass exchange.
     wall_rebuilds: &'a [wall_rebuild::RebuiltNode],
     body_mass: &'a [wall_rebuild::BodyMass],
+    /// The hybrid stress's share and the velocities it differences, if it is on.
+    hybrid: Option<Hybrid<'a>>,
+}
+
+/// What the hybrid stress needs in a step: its share and the velocity before the step.
+#[derive(Clone, Copy)]
+struct Hybrid<'a> {
+    share: f64,
+    ux: &'a [f32],
+    uy: &'a [f32],
 }
 
 impl StepContext<'_> {
+    /// The velocities around row `y` before the step, for the kernel's central differences
+    /// (empty without the hybrid stress, which is then never read).
+    fn neighbourhood(&self, y: usize) -> Neighbourhood<'_> {
+        let nx = self.nx;
+        let (ux, uy) = self.hybrid.map_or((&[][..], &[][..]), |h| (h.ux, h.uy));
+        Neighbourhood {
+            ux,
+            uy,
+            row: y * nx,
+            below: wrap(y, -1, self.ny) * nx,
+            above: wrap(y, 1, self.ny) * nx,
+        }
+    }
+
+    /// The strain rate at cell `(x, y)` by central differences of the velocity before the
+    /// step (periodic at the edges, as streaming is), when the hybrid stress is on and all
+    /// four axis neighbours hold a velocity.
+    fn hybrid_strain(&self, x: usize, y: usize) -> Option<(f64, [f64; 3])> {
+        let hybrid = self.hybrid?;
+        let (nx, ny) = (self.nx, self.ny);
+        let (left, right) = (y * nx + wrap(x, -1, nx), y * nx + wrap(x, 1, nx));
+        let (down, up) = (wrap(y, -1, ny) * nx + x, wrap(y, 1, ny) * nx + x);
+        if ![left, right, down, up]
+            .iter()
+            .all(|&c| self.cells[c].is_open())
+        {
+            return None;
+        }
+        let (ux, uy) = (hybrid.ux, hybrid.uy);
+        let difference = |v: &[f32], a: usize, b: usize| v[a] as f64 - v[b] as f64;
+        let strain = [
+            0.5 * difference(ux, right, left),
+            0.5 * difference(uy, up, down),
+            0.25 * (difference(ux, up, down) + difference(uy, right, left)),
+        ];
+        Some((hybrid.share, strain))
+    }
     /// Where the run of row `y` starting at column `x0 > 0` reads each direction: the
     /// index in `source` of the population pulled by its first cell.
     fn run_sources(&self, y: usize, x0: usize) -> [usize; 9] {
@@ -1034,6 +1128,8 @@ impl StepContext<'_> {
             let (post, moments) =
                 if self.walls == WallCollision::Trt && self.links.has_links(y * nx + x) {
                     collide_at_wall(&f, self.relaxation, force)
+                } else if let Some((share, strain)) = self.hybrid_strain(x, y) {
+                    collide_hybrid(&f, self.relaxation, force, strain, share)
                 } else {
                     collide(&f, self.relaxation, force)
                 };

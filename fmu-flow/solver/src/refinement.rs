@@ -312,6 +312,7 @@ impl Grid {
             coalesce_plan: None,
         };
         block.lattice.wall_collision = coarse.wall_collision;
+        block.lattice.hybrid_share = coarse.hybrid_share;
         // Every fine cell takes its coarse cell's kind and state; the ring around the region
         // becomes the ghost cells.
         for j in 0..fny {

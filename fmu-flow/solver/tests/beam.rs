@@ -33,6 +33,7 @@ fn settings() -> FlowSettings {
         smagorinsky: 0.1,
         turbulence: (0.0, EDGE),
         refinement_levels: 0,
+        hybrid_share: beam::geometry().default_hybrid_share,
     }
 }
 

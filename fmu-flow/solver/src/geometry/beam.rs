@@ -55,5 +55,8 @@ pub fn geometry() -> Geometry {
             },
         ],
         default_refinement_levels: 0,
+        // The plain regularized collision: the beam's figures (docs/study.md) are of it, and
+        // the hybrid stress has not been measured on it.
+        default_hybrid_share: 0.0,
     }
 }

@@ -33,6 +33,12 @@ pub const DEFAULT_RESOLUTION: f64 = 0.075;
 /// The default number of refined levels: the body on 18.75 mm cells, the wing on 9.4 mm.
 pub const DEFAULT_REFINEMENT_LEVELS: u32 = 3;
 
+/// The share of the non-equilibrium stress the car's collision takes from central
+/// differences of the velocity ([`crate::collision::collide_hybrid`]): enough to damp the
+/// checkerboard that the car's walls and the refinement interfaces send out at air's
+/// viscosity, and as little as does it (`docs/study.md#the-checkerboard`).
+pub const HYBRID_SHARE: f64 = 0.01;
+
 /// Where the car's grid is refined, in the car-body frame (m, x forward from the front axle,
 /// z up from the road; the body spans x -3.155 to 0.85 and z 0.14 to 1.255, the wing turns
 /// about (-2.8, 1.18)):
@@ -195,6 +201,7 @@ impl CarDesign {
                 })
                 .collect(),
             default_refinement_levels: DEFAULT_REFINEMENT_LEVELS,
+            default_hybrid_share: HYBRID_SHARE,
         }
     }
 

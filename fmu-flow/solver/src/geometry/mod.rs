@@ -135,6 +135,10 @@ pub struct Geometry {
     /// The levels of `refinement` used by default.
     #[serde(default)]
     pub default_refinement_levels: u32,
+    /// The collision's hybrid share by default
+    /// ([`crate::simulation::FlowSettings::hybrid_share`]).
+    #[serde(default)]
+    pub default_hybrid_share: f64,
 }
 
 /// The geometries the `configuration` parameter selects.

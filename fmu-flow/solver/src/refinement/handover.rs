@@ -31,6 +31,9 @@ struct GhostCopy {
 #[derive(Clone, Debug)]
 pub(super) struct ExplodePlan {
     substeps: [Vec<GhostCopy>; 2],
+    /// The ghost cells, whose moments are refreshed after the copy when the fine lattice
+    /// takes central differences of the velocity (its hybrid stress).
+    ghosts: Vec<(usize, usize)>,
 }
 
 impl ExplodePlan {
@@ -64,7 +67,10 @@ impl ExplodePlan {
             }
             copies
         });
-        Self { substeps }
+        Self {
+            substeps,
+            ghosts: fine.ghosts.clone(),
+        }
     }
 
     /// Fills `fine`'s ghost cells from `coarse`'s post-collision populations for the child's
@@ -78,6 +84,11 @@ impl ExplodePlan {
                 _ => copy.home,
             };
             target[copy.target] = source[from];
+        }
+        if fine.hybrid_share > 0.0 {
+            for &(i, j) in &self.ghosts {
+                fine.refresh_moments(i, j);
+            }
         }
     }
 }

@@ -115,6 +115,7 @@ impl FlowSimulation {
         simulation.build_boundaries();
         let u = scaling.speed(kinematics.speed);
         let root = simulation.grid.lattice_mut(0);
+        root.hybrid_share = simulation.settings.hybrid_share;
         for y in 0..ny {
             for x in 0..nx {
                 root.set_equilibrium(x, y, 1.0, u, 0.0);

@@ -31,17 +31,21 @@ pub struct FlowSettings {
     /// How many levels of the geometry's refined boxes are used (0: a uniform grid).
     #[serde(default)]
     pub refinement_levels: u32,
+    /// The share of the non-equilibrium stress taken from central differences of the
+    /// velocity (the hybrid recursive regularized collision,
+    /// [`crate::collision::collide_hybrid`]); 0: all from the populations.
+    #[serde(default)]
+    pub hybrid_share: f64,
 }
 
 impl FlowSettings {
     /// Air at sea level ([`SEA_LEVEL_DENSITY`], [`SEA_LEVEL_VISCOSITY`]) around `geometry` on
     /// a grid of `resolution` m, with the Flow FMU's numerical defaults ([`DEFAULT_MACH_LIMIT`]
     /// on `fastest_speed` m/s, [`DEFAULT_SMAGORINSKY`], steady inflow, the geometry's default
-    /// refinement) and every part's loads over `span` m.
+    /// refinement and hybrid share) and every part's loads over `span` m.
     pub fn in_air(geometry: Geometry, resolution: f64, span: f64, fastest_speed: f64) -> Self {
         Self {
             refinement_levels: geometry.default_refinement_levels,
-            geometry,
             resolution,
             density: SEA_LEVEL_DENSITY,
             viscosity: SEA_LEVEL_VISCOSITY,
@@ -50,6 +54,8 @@ impl FlowSettings {
             fastest_speed,
             smagorinsky: DEFAULT_SMAGORINSKY,
             turbulence: (0.0, 0.1),
+            hybrid_share: geometry.default_hybrid_share,
+            geometry,
         }
     }
 }
@@ -240,6 +246,13 @@ pub(super) fn check_settings(s: &FlowSettings) -> Result<(), SettingsError> {
         s.smagorinsky,
         "",
         || format!("must be in [0, {MAX_SMAGORINSKY}]"),
+    )?;
+    require(
+        (0.0..=1.0).contains(&s.hybrid_share),
+        "hybrid_share",
+        s.hybrid_share,
+        "",
+        || "must be in [0, 1]".into(),
     )
 }
 

@@ -63,6 +63,7 @@ pub fn square_cylinder(
         smagorinsky: 0.0,
         turbulence: (0.0, edge),
         refinement_levels,
+        hybrid_share: 0.0,
     };
     let stream = Kinematics {
         speed,
