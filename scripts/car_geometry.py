@@ -66,12 +66,13 @@ DRAG_COEFFICIENT = 0.32
 # m/s, wing angle 0, design pose, the default grid: 75 mm refined three times, open top) and
 # WING_DRAG_AREA (m^2) the wing's drag there over its span, corrected to that finite span,
 # both as `cargo xtask flow-grid 0.075:3` prints them: measured 2026-12-25 with the car's hybrid
-# collision (share 0.01; 1.5 s developing, 3 s averaged; the standard error of the body's drag is
-# 4.1 % from its 0.5 s means). With the plain regularized collision (commit 32b3524, 2026-12-24)
-# the body's D'/q was 1.0291 m and the wing's drag area 0.0087 m^2; under the free-slip ceiling
-# of before that, the whole profile's D'/q was 1.1380 m (2026-12-13).
-DRAG_AREA_PER_METRE_2D = 1.1888
-WING_DRAG_AREA = 0.0308
+# collision (share 0.01) and the explosion's linear part along the refined blocks' edges (1.5 s
+# developing, 3 s averaged; the standard error of the body's drag is 3.0 % from its 0.5 s
+# means). With the plain regularized collision and the explosion as it stood (commit 32b3524,
+# 2026-12-24) the body's D'/q was 1.0291 m and the wing's drag area 0.0087 m^2; under the
+# free-slip ceiling of before that, the whole profile's D'/q was 1.1380 m (2026-12-13).
+DRAG_AREA_PER_METRE_2D = 1.1740
+WING_DRAG_AREA = 0.0260
 EFFECTIVE_WIDTH = round((DRAG_COEFFICIENT * FRONTAL_AREA - WING_DRAG_AREA) / DRAG_AREA_PER_METRE_2D, 3)
 
 # ---------------------------------------------------------------------------------------------

@@ -7,8 +7,9 @@
 //! `<out>/facts-<wing>deg.json`.
 //!
 //! Usage: flow_spectrum <wing angle, degrees> <seconds recorded> <out dir> [height above the
-//! CG, m]: the last moves the ceiling, to tell the domain's vertical modes from the flow's own
-//! frequencies.
+//! CG, m [lattice Mach limit]]: the height moves the top, to tell the domain's vertical modes
+//! from the flow's own frequencies; the Mach limit (default the Flow FMU's 0.1) sets the
+//! lattice's sound speed, to tell any acoustic mode (which moves with it) from the flow's.
 
 use std::io::Write as _;
 use std::time::Instant;
@@ -27,8 +28,7 @@ const SAMPLE: f64 = 0.001;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage =
-        "usage: flow_spectrum <wing angle, degrees> <seconds recorded> <out dir> [above, m]";
+    let usage = "usage: flow_spectrum <wing angle, degrees> <seconds recorded> <out dir> [above, m [Mach limit]]";
     let wing_deg: f64 = args.first().context(usage)?.parse().context(usage)?;
     let seconds: f64 = args.get(1).context(usage)?.parse().context(usage)?;
     let out = std::path::PathBuf::from(args.get(2).context(usage)?);
@@ -43,7 +43,10 @@ fn main() -> Result<()> {
         z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
     };
     let domain = geometry.domain;
-    let settings = FlowSettings::in_air(geometry, DEFAULT_RESOLUTION, 1.0, SPEED);
+    let mut settings = FlowSettings::in_air(geometry, DEFAULT_RESOLUTION, 1.0, SPEED);
+    if let Some(mach) = args.get(4) {
+        settings.mach_limit = mach.parse().context(usage)?;
+    }
     let k = Kinematics {
         speed: SPEED,
         wing_angle: wing_deg.to_radians(),

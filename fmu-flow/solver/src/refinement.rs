@@ -9,19 +9,24 @@
 //! [`Cell::Coupled`] fine ghost cells; in the parent, the region's outer ring of cells becomes
 //! `Coupled` (fed from the child) and the cells within it [`Cell::Inactive`].
 //!
-//! One parent step (`t -> t + 1`) takes two child steps, and the two levels trade populations
-//! as they stand, without interpolation:
+//! One parent step (`t -> t + 1`) takes two child steps, and the two levels trade populations:
 //! - *Explosion* (coarse to fine): before each child step, every ghost cell takes the
 //!   parent's post-collision populations of time `t` from the coarse cell it lies in (first
 //!   step) or, for each direction, from the coarse cell one fine cell further back along that
 //!   direction (second step), so a coarse population is carried into the fine block over one
-//!   coarse cell's length in the two fine steps, as a coarse step would carry it.
+//!   coarse cell's length in the two fine steps, as a coarse step would carry it. Along the
+//!   block's edges the population takes its linear part too, from the coarse cell's two
+//!   neighbours along the edge: a copy as it stands would hand the fine block steps two cells
+//!   wide, an odd-even pattern that air's low viscosity carries inward. The two fine cells a
+//!   coarse population feeds lie on either side of its centre, so their linear parts cancel.
 //! - *Coalescence* (fine to coarse): each coupled coarse cell's population in a direction
 //!   pointing out of the region becomes the mean of the four fine populations that leave the
 //!   region toward the same coarse neighbour during the two fine steps.
 //!
 //! Every population that crosses an interface is handed over once, and a coarse cell's
-//! content equals four fine cells', so mass is conserved exactly (to round-off). The
+//! content equals four fine cells', so mass is conserved exactly (to round-off) but for the
+//! blocks' corners, where an edge's linear part can lack its partner (in
+//! `tests/refinement.rs`'s vortex crossing, a drift of 7.3e-8 against 2.4e-8 without it). The
 //! non-equilibrium parts are handed over unscaled (as Rohde et al. do): each level's own
 //! relaxation (molecular `tau_f - 1/2 = 2 (tau_c - 1/2)` for the same viscosity in acoustic
 //! scaling, and the Smagorinsky model on each level's own cell size, so the subgrid viscosity
@@ -428,7 +433,8 @@ impl Grid {
             .expect("a refined block has a parent");
         let (coarse, fine) = two_blocks(&mut self.blocks, parent, child);
         if fine.explode_plan.is_none() {
-            fine.explode_plan = Some(ExplodePlan::new(fine, coarse.lattice.nx()));
+            let size = (coarse.lattice.nx(), coarse.lattice.ny());
+            fine.explode_plan = Some(ExplodePlan::new(fine, size));
         }
         if let Some(plan) = &fine.explode_plan {
             plan.apply(substep, &coarse.lattice, &mut fine.lattice);

@@ -1,7 +1,8 @@
 //! Refinement interfaces on coarse grids: a vortex carried across a refined block keeps its
-//! circulation and shape, mass stays, and a sound pulse is hardly reflected.
+//! circulation and shape, mass stays, a sound pulse is hardly reflected, and a shear flow
+//! enters a block without an odd-even pattern along its edges.
 
-use flow_solver::validation::refinement::{pulse_reflection, vortex_crossing};
+use flow_solver::validation::refinement::{edge_checkerboard, pulse_reflection, vortex_crossing};
 
 #[test]
 fn a_vortex_crosses_a_refined_block_unchanged() {
@@ -27,4 +28,14 @@ fn a_sound_pulse_passes_into_a_refined_block_with_little_reflection() {
     let reflected = pulse_reflection(4.0, 0.51);
     println!("reflected {reflected:.2e} of the pulse");
     assert!(reflected < 0.01, "reflected {reflected:.2e} of the pulse");
+}
+
+#[test]
+fn a_shear_flow_enters_a_refined_block_without_a_checkerboard() {
+    // Air-like viscosity: tau - 1/2 = 1e-4. Handing the parent's populations over as they
+    // stand gave 1.3e-3 of the shear's amplitude (2026-12-25), with their linear part along
+    // the edge 4.5e-5.
+    let left = edge_checkerboard(0.5 + 1e-4);
+    println!("checkerboard near the edge: {left:.2e} of the shear's amplitude");
+    assert!(left < 2e-4, "checkerboard near the edge: {left:.2e}");
 }

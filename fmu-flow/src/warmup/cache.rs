@@ -21,7 +21,7 @@ use flow_solver::kinematics::Kinematics;
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 
 /// The cache format and solver revision; part of every key.
-pub const FORMAT: u32 = 5;
+pub const FORMAT: u32 = 6;
 
 /// The first bytes of every entry.
 const MAGIC: &[u8; 8] = b"FLOWWARM";

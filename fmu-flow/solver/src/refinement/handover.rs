@@ -19,11 +19,33 @@ use crate::lattice::{Cell, Lattice};
 struct GhostCopy {
     /// The ghost's population, in the block's buffer.
     target: usize,
-    /// The same direction's population of the parent cell the ghost lies in.
-    home: usize,
+    /// The same direction's population of the parent cell the ghost lies in, and its slope
+    /// along the block's edge.
+    home: (usize, Option<Slope>),
     /// The same direction's population of the parent cell one fine cell further back along
-    /// the direction, taken when that cell is fluid; `None` when it lies inside the region.
-    behind: Option<(usize, usize)>,
+    /// the direction (its cell, and its slope), taken when that cell is fluid; `None` when it
+    /// lies inside the region.
+    behind: Option<(usize, usize, Option<Slope>)>,
+}
+
+/// The linear part of a parent population along the block's edge at a fine cell: `weight`
+/// times the difference of the same population in the parent's two neighbours along the
+/// edge, used when both are fluid.
+///
+/// Why: a ghost cell that takes its parent's population as it stands sees the coarse field as
+/// steps of two fine cells along the edge, an odd-even pattern wherever the flow varies along
+/// it; at air's viscosity the fine block carries that pattern inward. The slope's weight is
+/// +-1/8 (the fine cell's centre a quarter of a parent cell from the parent's, times the half
+/// of a central difference), and the two fine cells a parent population feeds lie on either
+/// side of its centre, so their slopes cancel and the mass handed over stays as it was.
+#[derive(Clone, Copy, Debug)]
+struct Slope {
+    /// The population of the neighbour ahead along the edge, and that neighbour's cell.
+    ahead: (usize, usize),
+    /// The same behind.
+    back: (usize, usize),
+    /// +-1/8.
+    weight: f32,
 }
 
 /// A block's explosion: every ghost population, for the first and the second substep of
@@ -37,31 +59,59 @@ pub(super) struct ExplodePlan {
 }
 
 impl ExplodePlan {
-    /// The plan of `fine`'s ghost cells in a parent `coarse_nx` cells wide.
-    pub(super) fn new(fine: &Block, coarse_nx: usize) -> Self {
-        let fine_nx = fine.lattice.nx();
+    /// The plan of `fine`'s ghost cells in a parent of `coarse_nx` x `coarse_ny` cells.
+    pub(super) fn new(fine: &Block, (coarse_nx, coarse_ny): (usize, usize)) -> Self {
+        let (fine_nx, fine_ny) = (fine.lattice.nx(), fine.lattice.ny());
         let substeps = [0, 1].map(|substep: i64| {
             let mut copies = Vec::with_capacity(9 * fine.ghosts.len());
             for &(i, j) in &fine.ghosts {
-                let home = fine.parent_cell(i as i64, j as i64);
+                // The edge's direction (none at a corner).
+                let (side, end) = (i == 0 || i + 1 == fine_nx, j == 0 || j + 1 == fine_ny);
+                let along = match (side, end) {
+                    (true, false) => Some((0, 1)),
+                    (false, true) => Some((1, 0)),
+                    _ => None,
+                };
                 for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
-                    let behind = fine.parent_cell(
-                        i as i64 - substep * cx as i64,
-                        j as i64 - substep * cy as i64,
-                    );
                     let population =
                         |(x, y): (i64, i64)| (y as usize * 9 + q) * coarse_nx + x as usize;
+                    let cell = |(x, y): (i64, i64)| y as usize * coarse_nx + x as usize;
+                    // The parent of fine cell (a, b) and its population's slope there.
+                    let source = |(a, b): (i64, i64)| {
+                        let parent = fine.parent_cell(a, b);
+                        let inside = |(x, y): (i64, i64)| {
+                            (0..coarse_nx as i64).contains(&x) && (0..coarse_ny as i64).contains(&y)
+                        };
+                        let slope = along.and_then(|(tx, ty)| {
+                            // Fine cell `s` is the parent's lower child when `s - 1` is even.
+                            let s = if tx == 1 { a } else { b };
+                            let weight = if (s - 1).rem_euclid(2) == 0 {
+                                -0.125
+                            } else {
+                                0.125
+                            };
+                            let ahead = (parent.0 + tx, parent.1 + ty);
+                            let back = (parent.0 - tx, parent.1 - ty);
+                            (inside(ahead) && inside(back)).then(|| Slope {
+                                ahead: (population(ahead), cell(ahead)),
+                                back: (population(back), cell(back)),
+                                weight,
+                            })
+                        });
+                        (parent, slope)
+                    };
+                    let (home, home_slope) = source((i as i64, j as i64));
+                    let (behind, behind_slope) = source((
+                        i as i64 - substep * cx as i64,
+                        j as i64 - substep * cy as i64,
+                    ));
                     // Directions that point out of the block are never streamed from a
                     // ghost: any value does; the home cell's keeps them finite.
                     copies.push(GhostCopy {
                         target: (j * 9 + q) * fine_nx + i,
-                        home: population(home),
-                        behind: (!fine.region.contains(behind.0, behind.1)).then(|| {
-                            (
-                                population(behind),
-                                behind.1 as usize * coarse_nx + behind.0 as usize,
-                            )
-                        }),
+                        home: (population(home), home_slope),
+                        behind: (!fine.region.contains(behind.0, behind.1))
+                            .then(|| (population(behind), cell(behind), behind_slope)),
                     });
                 }
             }
@@ -79,11 +129,19 @@ impl ExplodePlan {
         let (source, cells) = (coarse.population_buffer(), coarse.cell_buffer());
         let target = fine.population_buffer_mut();
         for copy in &self.substeps[substep] {
-            let from = match copy.behind {
-                Some((population, cell)) if cells[cell] == Cell::Fluid => population,
+            let (from, slope) = match copy.behind {
+                Some((population, cell, slope)) if cells[cell] == Cell::Fluid => {
+                    (population, slope)
+                }
                 _ => copy.home,
             };
-            target[copy.target] = source[from];
+            let linear = match slope {
+                Some(s) if cells[s.ahead.1] == Cell::Fluid && cells[s.back.1] == Cell::Fluid => {
+                    s.weight * (source[s.ahead.0] - source[s.back.0])
+                }
+                _ => 0.0,
+            };
+            target[copy.target] = source[from] + linear;
         }
         if fine.hybrid_share > 0.0 {
             for &(i, j) in &self.ghosts {

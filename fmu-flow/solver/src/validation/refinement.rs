@@ -136,6 +136,53 @@ pub fn pulse_reflection(width: f64, tau: f64) -> f64 {
     reflected / (0.5 * amplitude)
 }
 
+/// A shear flow `ux = 0.05 + 0.02 sin(2 pi y / 64)` on a periodic 160 x 64 lattice through a
+/// refined block 40 x 48 coarse cells, at `tau` without a subgrid model, after 2000 steps:
+/// the rms of the fine block's velocity x filtered by `[1 -2 1]/4 x [1 -2 1]/4` (which returns
+/// the amplitude of a pattern `(-1)^(i + j)`) over its cells within 4 cells of its edge, over
+/// the shear's amplitude. The flow varies along the block's upstream and downstream edges, so
+/// an explosion that hands the fine block steps of two cells shows here.
+pub fn edge_checkerboard(tau: f64) -> f64 {
+    let (nx, ny) = (160, 64);
+    let k = 2.0 * std::f64::consts::PI / ny as f64;
+    let amplitude = 0.02;
+    let region = Region {
+        x0: 60,
+        x1: 100,
+        y0: 8,
+        y1: 56,
+    };
+    let (_, mut refined) = uniform_and_refined((nx, ny), tau, region, |_, y| {
+        (1.0, 0.05 + amplitude * (k * (y + 0.5)).sin(), 0.0)
+    });
+    for _ in 0..2000 {
+        refined.step();
+    }
+    let fine = &refined.block(1).lattice;
+    let (fnx, fny) = (fine.nx(), fine.ny());
+    let weight = [0.25, -0.5, 0.25];
+    let (mut sum, mut count) = (0.0, 0usize);
+    for y in 1..fny - 1 {
+        for x in 1..fnx - 1 {
+            let all_fluid = (0..3).all(|b| {
+                (0..3).all(|a| fine.cell(x + a - 1, y + b - 1) == crate::lattice::Cell::Fluid)
+            });
+            if !all_fluid || x.min(fnx - 1 - x).min(y).min(fny - 1 - y) > 4 {
+                continue;
+            }
+            let mut filtered = 0.0;
+            for (b, wb) in weight.iter().enumerate() {
+                for (a, wa) in weight.iter().enumerate() {
+                    filtered += wa * wb * fine.moments(x + a - 1, y + b - 1).ux;
+                }
+            }
+            sum += filtered * filtered;
+            count += 1;
+        }
+    }
+    (sum / count as f64).sqrt() / amplitude
+}
+
 /// The same initial flow twice, on an `nx` x `ny` periodic lattice without a subgrid model
 /// (relaxation time `tau`) and on that lattice with `region` refined: `initial(x, y)` gives
 /// each cell's density and velocity (lattice units).
