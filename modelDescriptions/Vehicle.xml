@@ -155,7 +155,7 @@
       <Real min="5e-324" start="1.65"/>
     </ScalarVariable>
     <ScalarVariable name="mf_D" valueReference="28" description="Magic Formula peak factor D: the tyre's own peak friction on a nominal road" causality="parameter" variability="fixed">
-      <Real min="5e-324" start="1.225"/>
+      <Real min="5e-324" start="1.241"/>
     </ScalarVariable>
     <ScalarVariable name="mf_E" valueReference="29" description="Magic Formula curvature factor E" causality="parameter" variability="fixed">
       <Real start="0.97"/>

@@ -64,7 +64,7 @@ impl MagicFormula {
     };
 
     /// Nominal dry-asphalt passenger-car tyre used by the study:
-    /// B = 10, C = 1.65, D = 1.225, E = 0.97, calibrated (with the sliding-speed decay
+    /// B = 10, C = 1.65, D = 1.241, E = 0.97, calibrated (with the sliding-speed decay
     /// [`Tyre::friction_speed_decay`] 0.13 of [`Tyre::study_default`]) so that the coupled
     /// scenario A reproduces the study's full-scale stop (`cargo xtask braking`).
     ///
@@ -82,8 +82,8 @@ impl MagicFormula {
     /// D is the tyre's own peak friction. The study scales it by the road factor 0.71
     /// (Adams-style), and the measured stop from 40.31 m/s (111 m, 5.34 s, 0.5 s ramp)
     /// implies about 0.8 g sustained; with D = 1.0 the best a perfectly used tyre could
-    /// give is 0.71 g. D = 1.225 gives a scaled peak of 0.870; a wheel locked at 40 m/s
-    /// then slides at 0.65 (0.977 x 0.870 x the decay factor 0.763), at 5 m/s at 0.82.
+    /// give is 0.71 g. D = 1.241 gives a scaled peak of 0.881; a wheel locked at 40 m/s
+    /// then slides at 0.66 (0.977 x 0.881 x the decay factor 0.763), at 5 m/s at 0.83.
     /// D lies within the 0.9 to 1.7 "typical range" of the Pacejka '94 longitudinal
     /// friction coefficient (parameter b2 / 1000, sample value 1.1) in Edy, "Pacejka '94
     /// parameters explained - a comprehensive guide",
@@ -91,7 +91,7 @@ impl MagicFormula {
     pub const NOMINAL_DRY: Self = Self {
         b: 10.0,
         c: 1.65,
-        d: 1.225,
+        d: 1.241,
         e: 0.97,
     };
 
@@ -451,7 +451,7 @@ mod tests {
             let rel = (slope - mf.slip_stiffness()).abs() / mf.slip_stiffness();
             assert!(rel < 1e-6, "slope {slope} vs BCD {}", mf.slip_stiffness());
         }
-        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.65 * 1.225);
+        assert_eq!(NOMINAL.slip_stiffness(), 10.0 * 1.65 * NOMINAL.d);
     }
 
     #[test]
@@ -541,7 +541,7 @@ mod tests {
         assert!((0.05..=0.3).contains(&peak_slip), "peak slip {peak_slip}");
         assert!(peak > sliding, "locked tyre must brake less than at peak");
         assert!(sliding / peak > 0.7 && sliding / peak < 0.98);
-        assert!((peak - 0.71 * 1.225).abs() < 1e-9);
+        assert!((peak - 0.71 * MagicFormula::NOMINAL_DRY.d).abs() < 1e-9);
     }
 
     #[test]
@@ -641,7 +641,7 @@ mod tests {
         let road = tyre.road_magic_formula();
         let kappa = -road.peak_slip();
         let fx = tyre.longitudinal_force(3000.0, kappa);
-        assert!((fx + 3000.0 * 0.71 * 1.225).abs() < 1e-9, "{fx}");
+        assert!((fx + 3000.0 * 0.71 * tyre.magic_formula.d).abs() < 1e-9, "{fx}");
         // Friction scales the peak, not the slip stiffness.
         assert!((road.slip_stiffness() - tyre.magic_formula.slip_stiffness()).abs() < 1e-12);
         assert!(road.peak_slip() < tyre.magic_formula.peak_slip());
