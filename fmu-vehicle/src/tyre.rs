@@ -641,7 +641,10 @@ mod tests {
         let road = tyre.road_magic_formula();
         let kappa = -road.peak_slip();
         let fx = tyre.longitudinal_force(3000.0, kappa);
-        assert!((fx + 3000.0 * 0.71 * tyre.magic_formula.d).abs() < 1e-9, "{fx}");
+        assert!(
+            (fx + 3000.0 * 0.71 * tyre.magic_formula.d).abs() < 1e-9,
+            "{fx}"
+        );
         // Friction scales the peak, not the slip stiffness.
         assert!((road.slip_stiffness() - tyre.magic_formula.slip_stiffness()).abs() < 1e-12);
         assert!(road.peak_slip() < tyre.magic_formula.peak_slip());

@@ -3,9 +3,9 @@
 //! from the bodies.
 //!
 //! The measure is the velocity filtered by the 3 x 3 stencil `[1 -2 1]/4 x [1 -2 1]/4` on a
-//! block's own cells: it returns the amplitude of a pattern `(-1)^(i + j)` exactly, and zero for
-//! any field linear in x or in y; a smooth field gives it `dx^4/16 d4u/dx2dy2`, far below the
-//! pattern for a resolved flow. Only cells whose nine neighbours are all fluid are filtered.
+//! block's own cells ([`flow_solver::validation::checkerboard::filtered_velocity`]): the
+//! amplitude of a pattern `(-1)^(i + j)`, and nothing of a field linear in x or in y. Only
+//! cells whose nine neighbours are all fluid are filtered.
 //! Reported: the rms of the filtered speed over the sampled snapshots, in m/s, for bands of
 //! distance (in the block's cells) from its coupled ring and from solid cells.
 //!
@@ -24,6 +24,7 @@ use flow_solver::lattice::{Cell, Lattice};
 use flow_solver::output::{Fields, write_vorticity_png};
 use flow_solver::simulation::{FlowSettings, FlowSimulation};
 use flow_solver::units::Scaling;
+use flow_solver::validation::checkerboard::filtered_velocity;
 
 #[path = "common/mod.rs"]
 mod common;
@@ -93,30 +94,12 @@ fn tally(lattice: &Lattice, to_m_s: f64, into: &mut Tally) -> Vec<f32> {
     let (nx, ny) = (lattice.nx(), lattice.ny());
     let interface = distance_from(lattice, |c| c == Cell::Coupled);
     let solid = distance_from(lattice, |c| matches!(c, Cell::Body(_) | Cell::Wall(..)));
-    let weight = [0.25, -0.5, 0.25];
-    let velocity: Vec<(f64, f64)> = (0..ny)
-        .flat_map(|y| (0..nx).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let m = lattice.moments(x, y);
-            (m.ux, m.uy)
-        })
-        .collect();
     let mut map = vec![0.0f32; nx * ny];
-    for y in 1..ny - 1 {
-        for x in 1..nx - 1 {
-            let all_fluid =
-                (0..3).all(|b| (0..3).all(|a| lattice.cell(x + a - 1, y + b - 1) == Cell::Fluid));
-            if !all_fluid {
+    for y in 0..ny {
+        for x in 0..nx {
+            let Some((cx, cy)) = filtered_velocity(lattice, x, y) else {
                 continue;
-            }
-            let (mut cx, mut cy) = (0.0, 0.0);
-            for b in 0..3 {
-                for a in 0..3 {
-                    let (u, v) = velocity[(y + b - 1) * nx + x + a - 1];
-                    cx += weight[a] * weight[b] * u;
-                    cy += weight[a] * weight[b] * v;
-                }
-            }
+            };
             let (i, j) = (band(interface[y * nx + x]), band(solid[y * nx + x]));
             into.sum[i][j] += (cx * cx + cy * cy) * to_m_s * to_m_s;
             into.count[i][j] += 1;

@@ -4,6 +4,7 @@
 
 use flow_solver::collision::Relaxation;
 use flow_solver::lattice::Lattice;
+use flow_solver::validation::checkerboard::filtered_velocity;
 
 /// The amplitude of the shear wave `sin(k (y + 1/2))` in the velocity x, by projection.
 fn shear_amplitude(lattice: &Lattice, k: f64) -> f64 {
@@ -66,26 +67,19 @@ fn the_hybrid_stress_keeps_a_shear_wave_decaying_at_the_viscous_rate() {
     }
 }
 
-/// The rms over a periodic lattice of the velocity x filtered by `[1 -2 1]/4 x [1 -2 1]/4`,
-/// which returns the amplitude of a pattern `(-1)^(x + y)` and nothing of a field linear in x
-/// or y (lattice units).
+/// The rms of the velocity x filtered by `validation::checkerboard` over the lattice (its
+/// edge rows and columns left out; lattice units).
 fn checkerboard_rms(lattice: &Lattice) -> f64 {
-    let (nx, ny) = (lattice.nx(), lattice.ny());
-    let weight = [0.25, -0.5, 0.25];
-    let mut sum = 0.0;
-    for y in 0..ny {
-        for x in 0..nx {
-            let mut filtered = 0.0;
-            for (b, wb) in weight.iter().enumerate() {
-                for (a, wa) in weight.iter().enumerate() {
-                    let (i, j) = ((x + nx + a - 1) % nx, (y + ny + b - 1) % ny);
-                    filtered += wa * wb * lattice.moments(i, j).ux;
-                }
+    let (mut sum, mut count) = (0.0, 0usize);
+    for y in 0..lattice.ny() {
+        for x in 0..lattice.nx() {
+            if let Some((filtered, _)) = filtered_velocity(lattice, x, y) {
+                sum += filtered * filtered;
+                count += 1;
             }
-            sum += filtered * filtered;
         }
     }
-    (sum / (nx * ny) as f64).sqrt()
+    (sum / count as f64).sqrt()
 }
 
 /// A periodic 64 x 64 stream at Mach 0.17 and tau - 1/2 = 1e-5 (air on the car's grid is

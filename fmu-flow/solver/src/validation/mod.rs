@@ -3,6 +3,7 @@
 //! caller compares it with the reference.
 
 pub mod analytic;
+pub mod checkerboard;
 pub mod dfg;
 pub mod galloping;
 pub mod moving;

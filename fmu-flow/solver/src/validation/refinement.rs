@@ -4,6 +4,7 @@
 use crate::collision::Relaxation;
 use crate::lattice::Lattice;
 use crate::refinement::{Grid, Region};
+use crate::validation::checkerboard::filtered_velocity;
 
 /// What a vortex's passage through a refined block changed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -160,24 +161,16 @@ pub fn edge_checkerboard(tau: f64) -> f64 {
     }
     let fine = &refined.block(1).lattice;
     let (fnx, fny) = (fine.nx(), fine.ny());
-    let weight = [0.25, -0.5, 0.25];
     let (mut sum, mut count) = (0.0, 0usize);
-    for y in 1..fny - 1 {
-        for x in 1..fnx - 1 {
-            let all_fluid = (0..3).all(|b| {
-                (0..3).all(|a| fine.cell(x + a - 1, y + b - 1) == crate::lattice::Cell::Fluid)
-            });
-            if !all_fluid || x.min(fnx - 1 - x).min(y).min(fny - 1 - y) > 4 {
+    for y in 0..fny {
+        for x in 0..fnx {
+            if x.min(fnx - 1 - x).min(y).min(fny - 1 - y) > 4 {
                 continue;
             }
-            let mut filtered = 0.0;
-            for (b, wb) in weight.iter().enumerate() {
-                for (a, wa) in weight.iter().enumerate() {
-                    filtered += wa * wb * fine.moments(x + a - 1, y + b - 1).ux;
-                }
+            if let Some((filtered, _)) = filtered_velocity(fine, x, y) {
+                sum += filtered * filtered;
+                count += 1;
             }
-            sum += filtered * filtered;
-            count += 1;
         }
     }
     (sum / count as f64).sqrt() / amplitude
