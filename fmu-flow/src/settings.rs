@@ -6,6 +6,7 @@ use std::path::Path;
 use flow_solver::geometry::{self, Configuration};
 use flow_solver::kinematics::Kinematics;
 use flow_solver::simulation::FlowSettings;
+use flow_solver::simulation::settings::MAX_HYBRID_SHARE;
 use fmi2::SlaveError;
 
 use crate::parameters::{FlowParameters, MAX_REFINEMENT_LEVELS};
@@ -79,11 +80,11 @@ impl FlowParameters {
         let spans = self.spans(geometry.span, geometry.wing)?;
         let hybrid_share = if self.hybrid_share == -1.0 {
             geometry.default_hybrid_share
-        } else if (0.0..=1.0).contains(&self.hybrid_share) {
+        } else if (0.0..=MAX_HYBRID_SHARE).contains(&self.hybrid_share) {
             self.hybrid_share
         } else {
             return Err(SlaveError::new(format!(
-                "hybrid_share = {} is invalid: must be -1 (the configuration's default) or 0 to 1",
+                "hybrid_share = {} is invalid: must be -1 (the configuration's default) or 0 to {MAX_HYBRID_SHARE}",
                 self.hybrid_share
             )));
         };

@@ -3,7 +3,7 @@
 //! writes the slave.
 
 use flow_solver::simulation::settings::{
-    MAX_MACH_LIMIT, MAX_SMAGORINSKY, MAX_TURBULENCE_INTENSITY,
+    MAX_HYBRID_SHARE, MAX_MACH_LIMIT, MAX_SMAGORINSKY, MAX_TURBULENCE_INTENSITY,
 };
 use fmi2::Variable;
 
@@ -160,7 +160,7 @@ pub(crate) const VARIABLES: &[V] = &[
     V::real_parameter("hybrid_share", vr::HYBRID_SHARE, |s| s.params.hybrid_share, |s, v| s.params.hybrid_share = v)
         .describe("Share of the non-equilibrium stress taken from central differences of the velocity (hybrid recursive regularized collision; 0: none, -1: the configuration's default)")
         .min(-1.0)
-        .max(1.0)
+        .max(MAX_HYBRID_SHARE)
         .start(start::HYBRID_SHARE),
     V::real_parameter("domain_upstream", vr::DOMAIN_UPSTREAM, |s| s.params.domain_upstream, |s, v| s.params.domain_upstream = v)
         .describe("Domain length ahead of the reference point (0: the configuration's default)")

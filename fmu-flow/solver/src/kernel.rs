@@ -171,22 +171,30 @@ impl Neighbourhood<'_> {
 pub(crate) type RunKernel =
     fn(&[f32], &[usize; 9], &mut RowOut, usize, usize, &Params, &Neighbourhood);
 
+/// `function::<SMAGORINSKY, FORCED, HYBRID>` with the three terms as `params` has them on.
+macro_rules! with_terms {
+    ($function:ident, $params:expr) => {{
+        let params: &Params = $params;
+        match (
+            params.has_smagorinsky(),
+            params.has_force(),
+            params.has_hybrid(),
+        ) {
+            (true, true, false) => $function::<true, true, false>,
+            (true, false, false) => $function::<true, false, false>,
+            (false, true, false) => $function::<false, true, false>,
+            (false, false, false) => $function::<false, false, false>,
+            (true, true, true) => $function::<true, true, true>,
+            (true, false, true) => $function::<true, false, true>,
+            (false, true, true) => $function::<false, true, true>,
+            (false, false, true) => $function::<false, false, true>,
+        }
+    }};
+}
+
 /// The run kernel for `params`, with the zero terms compiled out.
 pub(crate) fn run_kernel(params: &Params) -> RunKernel {
-    match (
-        params.has_smagorinsky(),
-        params.has_force(),
-        params.has_hybrid(),
-    ) {
-        (true, true, false) => stream_collide_run::<true, true, false>,
-        (true, false, false) => stream_collide_run::<true, false, false>,
-        (false, true, false) => stream_collide_run::<false, true, false>,
-        (false, false, false) => stream_collide_run::<false, false, false>,
-        (true, true, true) => stream_collide_run::<true, true, true>,
-        (true, false, true) => stream_collide_run::<true, false, true>,
-        (false, true, true) => stream_collide_run::<false, true, true>,
-        (false, false, true) => stream_collide_run::<false, false, true>,
-    }
+    with_terms!(stream_collide_run, params)
 }
 
 /// See [`RunKernel`].
@@ -329,30 +337,21 @@ fn collide_cell<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID: bool>
         pyy += fy * uy;
         pxy += 0.5 * (fx * uy + ux * fy);
     }
-    let omega = if SMAGORINSKY {
+    let tau = if SMAGORINSKY {
         let norm = (pxx * pxx + pyy * pyy + 2.0 * pxy * pxy).sqrt();
-        let tau =
-            0.5 * (params.tau + (params.tau_squared + params.smagorinsky * norm * inv_rho).sqrt());
-        if HYBRID {
-            blend_stress(
-                [&mut pxx, &mut pyy, &mut pxy],
-                strain,
-                rho * tau,
-                params.hybrid,
-            );
-        }
-        1.0 / tau
+        0.5 * (params.tau + (params.tau_squared + params.smagorinsky * norm * inv_rho).sqrt())
     } else {
-        if HYBRID {
-            blend_stress(
-                [&mut pxx, &mut pyy, &mut pxy],
-                strain,
-                rho * params.tau,
-                params.hybrid,
-            );
-        }
-        params.omega
+        params.tau
     };
+    if HYBRID {
+        blend_stress(
+            [&mut pxx, &mut pyy, &mut pxy],
+            strain,
+            rho * tau,
+            params.hybrid,
+        );
+    }
+    let omega = if SMAGORINSKY { 1.0 / tau } else { params.omega };
     let keep = 1.0 - omega;
     let rebuild = Rebuild::<FORCED>::new(drho, (jx, jy), (ux, uy), keep, omega, params.force);
     let trace = pxx + pyy;
@@ -529,20 +528,7 @@ mod tests {
                 std::array::from_fn(|_| std::array::from_fn(|_| (2e-3 * noise.next()) as f32));
             let mut after: Chunk = [[0.0; CHUNK]; 9];
             let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
-            let fast = match (
-                params.has_smagorinsky(),
-                params.has_force(),
-                params.has_hybrid(),
-            ) {
-                (true, true, false) => collide_chunk::<true, true, false>,
-                (true, false, false) => collide_chunk::<true, false, false>,
-                (false, true, false) => collide_chunk::<false, true, false>,
-                (false, false, false) => collide_chunk::<false, false, false>,
-                (true, true, true) => collide_chunk::<true, true, true>,
-                (true, false, true) => collide_chunk::<true, false, true>,
-                (false, true, true) => collide_chunk::<false, true, true>,
-                (false, false, true) => collide_chunk::<false, false, true>,
-            };
+            let fast = with_terms!(collide_chunk, &params);
             fast(&before, &strain, &mut after, &mut moments, &params);
             for i in 0..CHUNK {
                 let f: [f64; 9] = std::array::from_fn(|q| before[q][i] as f64 + WEIGHTS[q]);

@@ -439,6 +439,12 @@ impl Grid {
         if let Some(plan) = &fine.explode_plan {
             plan.apply(substep, &coarse.lattice, &mut fine.lattice);
         }
+        // Central differences next to the ring read its velocity (the hybrid stress).
+        if fine.lattice.hybrid_share > 0.0 {
+            for &(i, j) in &fine.ghosts {
+                fine.lattice.refresh_moments(i, j);
+            }
+        }
     }
 
     /// Builds the parent's coupled cells of block `child` from the fine populations that

@@ -53,9 +53,6 @@ struct Slope {
 #[derive(Clone, Debug)]
 pub(super) struct ExplodePlan {
     substeps: [Vec<GhostCopy>; 2],
-    /// The ghost cells, whose moments are refreshed after the copy when the fine lattice
-    /// takes central differences of the velocity (its hybrid stress).
-    ghosts: Vec<(usize, usize)>,
 }
 
 impl ExplodePlan {
@@ -117,10 +114,7 @@ impl ExplodePlan {
             }
             copies
         });
-        Self {
-            substeps,
-            ghosts: fine.ghosts.clone(),
-        }
+        Self { substeps }
     }
 
     /// Fills `fine`'s ghost cells from `coarse`'s post-collision populations for the child's
@@ -142,11 +136,6 @@ impl ExplodePlan {
                 _ => 0.0,
             };
             target[copy.target] = source[from] + linear;
-        }
-        if fine.hybrid_share > 0.0 {
-            for &(i, j) in &self.ghosts {
-                fine.refresh_moments(i, j);
-            }
         }
     }
 }

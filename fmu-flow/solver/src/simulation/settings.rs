@@ -186,6 +186,9 @@ pub const MAX_CELLS: usize = 20_000_000;
 /// compressible at the fastest speed of the run.
 pub const MAX_MACH_LIMIT: f64 = 0.3;
 
+/// The largest hybrid share accepted: all of the stress from the central differences.
+pub const MAX_HYBRID_SHARE: f64 = 1.0;
+
 /// The largest Smagorinsky constant accepted (the usual values are 0.1 to 0.2).
 pub const MAX_SMAGORINSKY: f64 = 0.5;
 
@@ -248,11 +251,11 @@ pub(super) fn check_settings(s: &FlowSettings) -> Result<(), SettingsError> {
         || format!("must be in [0, {MAX_SMAGORINSKY}]"),
     )?;
     require(
-        (0.0..=1.0).contains(&s.hybrid_share),
+        (0.0..=MAX_HYBRID_SHARE).contains(&s.hybrid_share),
         "hybrid_share",
         s.hybrid_share,
         "",
-        || "must be in [0, 1]".into(),
+        || format!("must be in [0, {MAX_HYBRID_SHARE}]"),
     )
 }
 
