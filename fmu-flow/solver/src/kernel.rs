@@ -23,15 +23,32 @@
 use multiversion::multiversion;
 
 use crate::collision::Relaxation;
+use crate::prefetch::prefetch;
 
 /// Cells per chunk of the fast path: one AVX-512 vector of `f32` per direction.
 pub(crate) const CHUNK: usize = 16;
 
-/// How far ahead of the chunk it loads (cells) a run touches each of its nine source
-/// streams, so that the lines arrive before they are needed (see [`touch`]): four chunks,
-/// chosen on the 1000 x 1000 lattice (docs/performance.md, "Prefetching the streams and
-/// storing in place"); nine streams of four lines stay well inside the L1 cache.
-const TOUCH_AHEAD: usize = 4 * CHUNK;
+/// How far ahead of the chunk it works on (cells) a run prefetches each of its nine source
+/// and twelve destination streams, so that the lines arrive before they are needed
+/// ([`prefetch`]; a destination line is read before it is written): four chunks, chosen on
+/// the 1000 x 1000 lattice against two and eight (docs/performance.md, "Prefetch
+/// instructions"); 21 streams of four lines stay well inside the L1 cache.
+const PREFETCH_AHEAD: usize = 4 * CHUNK;
+
+/// Cells per cache line of `f32` populations (64 B lines).
+const CELLS_PER_LINE: usize = 16;
+
+/// Prefetches the first [`PREFETCH_AHEAD`] cells of each of a run's nine source streams
+/// (`starts` as [`RunKernel`] takes them; `len` cells long), once per cache line: called a
+/// row ahead, so that a run's first chunks, which its own look-ahead does not reach, do not
+/// wait on memory either.
+pub(crate) fn prefetch_run_start(source: &[f32], starts: &[usize; 9], len: usize) {
+    for &start in starts {
+        for offset in (0..len.min(PREFETCH_AHEAD)).step_by(CELLS_PER_LINE) {
+            prefetch(source, start + offset);
+        }
+    }
+}
 
 /// The nine populations (deviations from the weights) of a chunk of cells, by direction.
 pub(crate) type Chunk = [[f32; CHUNK]; 9];
@@ -282,7 +299,14 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID:
     let mut offset = 0;
     loop {
         for &start in starts {
-            touch(source, start + offset + TOUCH_AHEAD);
+            prefetch(source, start + offset + PREFETCH_AHEAD);
+        }
+        let ahead = x0 + offset + PREFETCH_AHEAD;
+        for q in 0..9 {
+            prefetch(out.populations, q * nx + ahead);
+        }
+        for field in [&*out.rho, &*out.ux, &*out.uy] {
+            prefetch(field, ahead);
         }
         for (direction, &start) in f.iter_mut().zip(starts) {
             direction.copy_from_slice(&source[start + offset..start + offset + CHUNK]);
@@ -315,20 +339,6 @@ fn chunk_of(values: &mut [f32], x: usize) -> &mut [f32; CHUNK] {
     (&mut values[x..x + CHUNK])
         .try_into()
         .expect("a slice of CHUNK cells")
-}
-
-/// Loads `values[index]`, if there is one, and discards it: a prefetch written as a plain
-/// load, since this crate forbids `unsafe` and `_mm_prefetch` takes a raw pointer.
-///
-/// The hardware prefetchers follow the nine source streams of a run (three rows, each of
-/// nine direction arrays) too late on their own: with the lines loaded a few chunks early, the
-/// collision waits far less on memory. The value is kept by `black_box` so the load is not
-/// optimized away; results do not depend on it.
-#[inline(always)]
-fn touch(values: &[f32], index: usize) {
-    if let Some(&value) = values.get(index) {
-        std::hint::black_box(value);
-    }
 }
 
 /// Collides the [`CHUNK`] cells of `f` (deviations) into `post`, with their density and

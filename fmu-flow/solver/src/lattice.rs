@@ -58,8 +58,9 @@ use crate::collision::{
     Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, collide_at_wall, collide_hybrid,
     equilibrium, moving_wall_term, stress_part,
 };
-use crate::kernel::{Neighbourhood, Params, RowOut, flush_tiny, run_kernel};
+use crate::kernel::{Neighbourhood, Params, RowOut, flush_tiny, prefetch_run_start, run_kernel};
 use crate::links::{Link, LinkTable};
+use crate::prefetch::prefetch;
 use crate::sponge::Sponge;
 use crate::units::LATTICE_SOUND_SPEED;
 use crate::wall_function::Road;
@@ -779,6 +780,9 @@ impl Lattice {
                 ux,
                 uy,
             };
+            if y + 1 < context.ny {
+                context.prefetch_row(y + 1, &runs[y + 1]);
+            }
             let mut x = 0;
             let around = context.neighbourhood(y);
             for &(x0, x1) in &runs[y] {
@@ -1059,6 +1063,36 @@ impl StepContext<'_> {
         ];
         Some((hybrid.share, strain))
     }
+    /// Prefetches what row `y`, whose interior runs are `runs`, will read first: the start
+    /// of each run's nine source streams and the populations its general cells pull by plain
+    /// streaming. Called one row ahead, it has the lines arrive while the row before is
+    /// updated; without it the general cells of the periodic seam, whose sources lie at the
+    /// far ends of three rows, waited on memory (docs/performance.md).
+    fn prefetch_row(&self, y: usize, runs: &[(usize, usize)]) {
+        let nx = self.nx;
+        let mut x = 0;
+        for &(x0, x1) in runs.iter().chain(std::iter::once(&(nx, nx))) {
+            for gap in x..x0 {
+                if self.cells[y * nx + gap] == Cell::Fluid {
+                    self.prefetch_sources(gap, y);
+                }
+            }
+            if x0 < x1 {
+                prefetch_run_start(self.source, &self.run_sources(y, x0), x1 - x0);
+            }
+            x = x1;
+        }
+    }
+
+    /// Prefetches the nine populations that cell `(x, y)` pulls by plain streaming.
+    fn prefetch_sources(&self, x: usize, y: usize) {
+        let (nx, ny) = (self.nx, self.ny);
+        for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
+            let (sx, sy) = (wrap(x, -cx, nx), wrap(y, -cy, ny));
+            prefetch(self.source, (sy * 9 + q) * nx + sx);
+        }
+    }
+
     /// Where the run of row `y` starting at column `x0 > 0` reads each direction: the
     /// index in `source` of the population pulled by its first cell.
     fn run_sources(&self, y: usize, x0: usize) -> [usize; 9] {

@@ -31,6 +31,7 @@ pub mod lattice;
 mod links;
 pub mod output;
 #[cfg(feature = "validation")]
+mod prefetch;
 pub mod prescribed_stop;
 pub mod quasi_steady;
 pub mod refinement;
