@@ -39,13 +39,13 @@ const PREFETCH_AHEAD: usize = 4 * CHUNK;
 const CELLS_PER_LINE: usize = 16;
 
 /// Prefetches the first [`PREFETCH_AHEAD`] cells of each of a run's nine source streams
-/// (`starts` as [`RunKernel`] takes them; `len` cells long), once per cache line: called a
+/// (`sources` as [`RunKernel`] takes them; `len` cells long), once per cache line: called a
 /// row ahead, so that a run's first chunks, which its own look-ahead does not reach, do not
 /// wait on memory either.
-pub(crate) fn prefetch_run_start(source: &[f32], starts: &[usize; 9], len: usize) {
-    for &start in starts {
+pub(crate) fn prefetch_run_start(sources: &[&[f32]; 9], len: usize) {
+    for source in sources {
         for offset in (0..len.min(PREFETCH_AHEAD)).step_by(CELLS_PER_LINE) {
-            prefetch(source, start + offset);
+            prefetch(source, offset);
         }
     }
 }
@@ -207,10 +207,10 @@ impl Neighbourhood<'_> {
 }
 
 /// Streams and collides a run of `len` cells starting at column `x0` of a row: direction `q`
-/// of the run is read from `source[starts[q]..starts[q] + len]` (the neighbours the run pulls
-/// from, contiguous within their row); the velocities around the row feed the hybrid stress.
-pub(crate) type RunKernel =
-    fn(&[f32], &[usize; 9], &mut RowOut, usize, usize, &Params, &Neighbourhood);
+/// of the run is read from `sources[q][..len]` (the neighbours the run pulls from, contiguous
+/// within their row; the slice may go on, and is prefetched ahead where it does); the
+/// velocities around the row feed the hybrid stress.
+pub(crate) type RunKernel = fn(&[&[f32]; 9], &mut RowOut, usize, usize, &Params, &Neighbourhood);
 
 /// `function::<SMAGORINSKY, FORCED, HYBRID>` with the three terms as `params` has them on.
 macro_rules! with_terms {
@@ -249,8 +249,7 @@ pub(crate) fn run_kernel(params: &Params) -> RunKernel {
     "x86_64+avx2+fma"
 ))]
 fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID: bool>(
-    source: &[f32],
-    starts: &[usize; 9],
+    sources: &[&[f32]; 9],
     out: &mut RowOut,
     x0: usize,
     len: usize,
@@ -264,8 +263,8 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID:
         let mut post: Chunk = [[0.0; CHUNK]; 9];
         let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];
         // A run shorter than a chunk, padded with rest populations (zero deviations).
-        for (direction, &start) in f.iter_mut().zip(starts) {
-            direction[..len].copy_from_slice(&source[start..start + len]);
+        for (direction, source) in f.iter_mut().zip(sources) {
+            direction[..len].copy_from_slice(&source[..len]);
         }
         if HYBRID {
             for i in 0..len {
@@ -298,8 +297,8 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID:
     // the stores, which wait on the destination lines' reads from memory.
     let mut offset = 0;
     loop {
-        for &start in starts {
-            prefetch(source, start + offset + PREFETCH_AHEAD);
+        for source in sources {
+            prefetch(source, offset + PREFETCH_AHEAD);
         }
         let ahead = x0 + offset + PREFETCH_AHEAD;
         for q in 0..9 {
@@ -308,8 +307,8 @@ fn stream_collide_run<const SMAGORINSKY: bool, const FORCED: bool, const HYBRID:
         for field in [&*out.rho, &*out.ux, &*out.uy] {
             prefetch(field, ahead);
         }
-        for (direction, &start) in f.iter_mut().zip(starts) {
-            direction.copy_from_slice(&source[start + offset..start + offset + CHUNK]);
+        for (direction, source) in f.iter_mut().zip(sources) {
+            direction.copy_from_slice(&source[offset..offset + CHUNK]);
         }
         let x = x0 + offset;
         if HYBRID {
@@ -679,7 +678,7 @@ mod tests {
                     *value = chunks[i / CHUNK][q][i % CHUNK];
                 }
             }
-            let starts = std::array::from_fn(|q| q * nx + x0);
+            let sources = std::array::from_fn(|q| &source[q * nx + x0..]);
             let (mut populations, mut rho, mut ux, mut uy) = (
                 vec![0.0; 9 * nx],
                 vec![0.0; nx],
@@ -699,7 +698,7 @@ mod tests {
                 below: 0,
                 above: 0,
             };
-            run_kernel(&params)(&source, &starts, &mut out, x0, len, &params, &around);
+            run_kernel(&params)(&sources, &mut out, x0, len, &params, &around);
             for (c, chunk) in chunks.iter().enumerate() {
                 let mut post: Chunk = [[0.0; CHUNK]; 9];
                 let mut moments: ChunkMoments = [[0.0; CHUNK]; 3];

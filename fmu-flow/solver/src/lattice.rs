@@ -1,11 +1,13 @@
 //! The D2Q9 lattice: populations, fused pull-streaming and collision, and walls.
 //!
 //! Layout (structure of arrays per row): population `q` of cell `(x, y)` lives at
-//! `(y * 9 + q) * nx + x`, so a row's nine direction arrays are contiguous and rows are updated
-//! in parallel (rayon) without sharing. Populations are stored as `f32` deviations from the
+//! `(y * 9 + q) * nx + x`, so a row's nine direction arrays are contiguous and blocks of rows
+//! are updated in parallel (rayon) without sharing. Populations are stored as `f32` deviations from the
 //! rest weights (`f - w`), which keeps round-off near the level of the small deviations that
-//! carry the flow. Two buffers: the step reads the post-collision populations of the last step
-//! and writes the new ones, so there is no allocation in the step.
+//! carry the flow. One buffer, streamed in place: the step reads the post-collision
+//! populations of the last step and writes the new ones two rows away, over rows no cell
+//! reads any more (`lattice::populations`), so it neither allocates nor waits on memory for
+//! the lines it writes.
 //!
 //! Two paths through the step. Most cells are *interior*: fluid cells away from the first and last
 //! column whose eight neighbours are all fluid, inlet or outlet cells, so plain streaming fills all
@@ -50,7 +52,6 @@
 //! optional sponge ([`crate::sponge`]) in front of the outlet absorbs sound. An open top row
 //! ([`Cell::OpenTop`]) lets sound leave upward by a characteristic condition.
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::body::{Body, Shape, segment_crossing};
@@ -58,16 +59,22 @@ use crate::collision::{
     Moments, OPPOSITE, Relaxation, VELOCITIES, WEIGHTS, collide, collide_at_wall, collide_hybrid,
     equilibrium, moving_wall_term, stress_part,
 };
-use crate::kernel::{Neighbourhood, Params, RowOut, flush_tiny, prefetch_run_start, run_kernel};
+use crate::kernel::{
+    Neighbourhood, Params, RowOut, RunKernel, flush_tiny, prefetch_run_start, run_kernel,
+};
 use crate::links::{Link, LinkTable};
 use crate::prefetch::prefetch;
 use crate::sponge::Sponge;
 use crate::units::LATTICE_SOUND_SPEED;
 use crate::wall_function::Road;
 use absorb::Absorber;
+use populations::{Populations, SHIFT_ROWS, SavedRows, Walk};
+use source::Source;
 
 mod absorb;
 mod far_field;
+mod populations;
+mod source;
 mod wall_rebuild;
 
 pub use far_field::FarField;
@@ -76,14 +83,13 @@ pub use far_field::FarField;
 /// than the rows' work (a finest refinement block around the wing takes a few thousand).
 const PARALLEL_CELLS: usize = 8192;
 
-/// Row `y` of the populations, density and velocity buffers, as the step writes them.
-type RowSlices<'a> = (
-    usize,
-    (
-        (&'a mut [f32], &'a mut [f32]),
-        (&'a mut [f32], &'a mut [f32]),
-    ),
-);
+/// Rows per block of a parallel step, at least: a block boundary costs four saved rows
+/// (`populations::SavedRows`).
+const BLOCK_ROWS: usize = 16;
+
+/// Blocks of rows per thread in a parallel step: more than one, so that a thread that the
+/// machine slows down leaves its other blocks to the rest.
+const BLOCKS_PER_THREAD: usize = 4;
 
 /// The direction with the y component of each direction reversed.
 const MIRROR_Y: [usize; 9] = [0, 1, 4, 3, 2, 8, 7, 6, 5];
@@ -131,11 +137,15 @@ impl Cell {
 pub struct Lattice {
     nx: usize,
     ny: usize,
-    populations: Vec<f32>,
-    /// The buffer the next step writes into; holds no state (every cell a step reads is
-    /// written first), so it is not saved and is re-created after a restore.
+    /// The populations, streamed in place (`lattice::populations`).
+    populations: Populations,
+    /// The source rows a step copies aside for the blocks that read them after another block
+    /// overwrote them (scratch).
     #[serde(skip)]
-    scratch: Vec<f32>,
+    saved_rows: SavedRows,
+    /// The first row of each block of a step (scratch).
+    #[serde(skip)]
+    block_starts: Vec<usize>,
     cells: Vec<Cell>,
     /// Density of every cell after the last collision.
     pub rho: Vec<f32>,
@@ -248,8 +258,9 @@ impl Lattice {
         Self {
             nx,
             ny,
-            populations: vec![0.0; 9 * cells],
-            scratch: vec![0.0; 9 * cells],
+            populations: Populations::new(9 * cells, 9 * nx),
+            saved_rows: SavedRows::default(),
+            block_starts: Vec::new(),
             cells: vec![Cell::Fluid; cells],
             rho: vec![1.0; cells],
             ux: vec![0.0; cells],
@@ -563,12 +574,12 @@ impl Lattice {
     /// The post-collision deviations of every cell, population `q` of cell `(x, y)` at
     /// `(y * 9 + q) * nx + x`: for the level coupling's precomputed copies.
     pub(crate) fn population_buffer(&self) -> &[f32] {
-        &self.populations
+        self.populations.window()
     }
 
     /// See [`Lattice::population_buffer`].
     pub(crate) fn population_buffer_mut(&mut self) -> &mut [f32] {
-        &mut self.populations
+        self.populations.window_mut()
     }
 
     /// Every cell's kind, cell `(x, y)` at `y * nx + x`.
@@ -677,7 +688,7 @@ impl Lattice {
             .sum()
     }
 
-    /// Bytes the lattice holds on the heap (B): both population buffers, the moments, the
+    /// Bytes the lattice holds on the heap (B): the population buffer, the moments, the
     /// cell kinds, the link table, the runs and the smaller per-row and per-body arrays, as
     /// allocated. Divided by the cells (`nx ny`) it is the memory per cell that `cargo xtask
     /// bench flow` prints.
@@ -685,8 +696,9 @@ impl Lattice {
         fn bytes<T>(values: &Vec<T>) -> usize {
             values.capacity() * std::mem::size_of::<T>()
         }
-        bytes(&self.populations)
-            + bytes(&self.scratch)
+        self.populations.heap_bytes()
+            + self.saved_rows.heap_bytes()
+            + bytes(&self.block_starts)
             + bytes(&self.cells)
             + bytes(&self.rho)
             + bytes(&self.ux)
@@ -712,13 +724,12 @@ impl Lattice {
     /// back from walls) and collides.
     ///
     /// The runs of interior cells of each row go through the vectorized `f32` kernel
-    /// (the `kernel` module), all other fluid cells through the general path.
+    /// (the `kernel` module), all other fluid cells through the general path. The rows are
+    /// written in place, two rows away from those they read (`lattice::populations`), in
+    /// blocks of rows on rayon's threads for a large lattice.
     pub fn step(&mut self) {
         if self.runs.len() != self.ny {
             self.rebuild_all_runs();
-        }
-        if self.scratch.len() != self.populations.len() {
-            self.scratch = vec![0.0; self.populations.len()];
         }
         if self.hybrid_share > 0.0 {
             let (ux, uy) = &mut self.previous_velocity;
@@ -726,13 +737,28 @@ impl Lattice {
             uy.clone_from(&self.uy);
         }
         self.update_sponge_rates();
-        let nx = self.nx;
+        let (nx, ny) = (self.nx, self.ny);
+        let row = 9 * nx;
+        let parallel = self.cells.len() >= PARALLEL_CELLS;
+        self.block_starts.clear();
+        let blocks = if parallel {
+            (rayon::current_num_threads() * BLOCKS_PER_THREAD).clamp(1, (ny / BLOCK_ROWS).max(1))
+        } else {
+            1
+        };
+        self.block_starts
+            .extend((0..blocks).map(|block| block * ny / blocks));
+        let (walk, buffer) = self.populations.begin_step(row);
+        let window = match walk {
+            Walk::Upward => &buffer[SHIFT_ROWS * row..],
+            Walk::Downward => &buffer[..ny * row],
+        };
         let context = StepContext {
-            source: &self.populations,
+            source: Source::whole(window, row),
             cells: &self.cells,
             links: &self.links,
             nx,
-            ny: self.ny,
+            ny,
             relaxation: self.relaxation,
             force: self.force,
             road: self.road,
@@ -745,7 +771,6 @@ impl Lattice {
                 uy: &self.previous_velocity.1,
             }),
         };
-        let parallel = self.cells.len() >= PARALLEL_CELLS;
         let context = if self.wall_collision == WallCollision::Rebuilt {
             wall_rebuild::rebuild_wall_nodes(
                 &context,
@@ -762,9 +787,12 @@ impl Lattice {
         } else {
             context
         };
+        // The momentum exchange reads only the last step's populations and the pre-pass's
+        // rebuilt ones, so it runs before the rows overwrite them.
+        context.momentum_exchange(&self.bodies, &mut self.body_loads);
+        self.saved_rows
+            .save(buffer, walk, row, ny, &self.block_starts);
         let params = Params::new(self.relaxation, self.force, self.hybrid_share);
-        let kernel = run_kernel(&params);
-        let runs = &self.runs;
         let absorber = Absorber::new(
             self.sponge,
             nx,
@@ -773,47 +801,28 @@ impl Lattice {
             &self.inlet_velocity,
             &self.cells,
         );
-        let update_row = |(y, ((populations, rho), (ux, uy))): RowSlices| {
-            let mut out = RowOut {
-                populations,
-                rho,
-                ux,
-                uy,
-            };
-            if y + 1 < context.ny {
-                context.prefetch_row(y + 1, &runs[y + 1]);
-            }
-            let mut x = 0;
-            let around = context.neighbourhood(y);
-            for &(x0, x1) in &runs[y] {
-                context.general_cells(&mut out, y, x..x0);
-                kernel(
-                    context.source,
-                    &context.run_sources(y, x0),
-                    &mut out,
-                    x0,
-                    x1 - x0,
-                    &params,
-                    &around,
-                );
-                x = x1;
-            }
-            context.general_cells(&mut out, y, x..nx);
-            if let Some(absorber) = &absorber {
-                absorber.absorb_row(y, out.populations, out.rho, out.ux, out.uy);
-            }
+        let step = RowStep {
+            // Each row reads through a source of its own.
+            context: context.with_source(Source::whole(&[], row)),
+            saved: &self.saved_rows,
+            runs: &self.runs,
+            params,
+            kernel: run_kernel(&params),
+            absorber,
+            walk,
         };
-        let rows = (
-            &mut self.scratch[..],
-            &mut self.rho[..],
-            &mut self.ux[..],
-            &mut self.uy[..],
+        step.blocks(
+            BlockSlices {
+                areas: buffer,
+                first_area: 0,
+                rows: 0..ny,
+                rho: &mut self.rho,
+                ux: &mut self.ux,
+                uy: &mut self.uy,
+            },
+            &self.block_starts,
         );
-        for_each_row(parallel, nx, rows, update_row);
-        let mut loads = std::mem::take(&mut self.body_loads);
-        context.momentum_exchange(&self.bodies, &mut loads);
-        self.body_loads = loads;
-        std::mem::swap(&mut self.populations, &mut self.scratch);
+        self.populations.end_step(walk);
         self.open_boundaries();
     }
 
@@ -997,9 +1006,12 @@ impl Lattice {
     }
 }
 
-/// What the rows of a step share: the last step's populations and the geometry.
-struct StepContext<'a> {
-    source: &'a [f32],
+/// What the rows of a step share: the last step's populations (as far as the row or pass
+/// at hand reads them, lifetime `'s`) and the geometry.
+#[derive(Clone, Copy)]
+struct StepContext<'a, 's> {
+    /// The populations the step pulls.
+    source: Source<'s>,
     cells: &'a [Cell],
     links: &'a LinkTable,
     nx: usize,
@@ -1025,7 +1037,25 @@ struct Hybrid<'a> {
     uy: &'a [f32],
 }
 
-impl StepContext<'_> {
+impl<'a, 's> StepContext<'a, 's> {
+    /// The same context reading `source`.
+    fn with_source<'t>(&self, source: Source<'t>) -> StepContext<'a, 't> {
+        StepContext {
+            source,
+            cells: self.cells,
+            links: self.links,
+            nx: self.nx,
+            ny: self.ny,
+            relaxation: self.relaxation,
+            force: self.force,
+            road: self.road,
+            walls: self.walls,
+            wall_rebuilds: self.wall_rebuilds,
+            body_mass: self.body_mass,
+            hybrid: self.hybrid,
+        }
+    }
+
     /// The velocities around row `y` before the step, for the kernel's central differences
     /// (empty without the hybrid stress, which is then never read).
     fn neighbourhood(&self, y: usize) -> Neighbourhood<'_> {
@@ -1078,7 +1108,7 @@ impl StepContext<'_> {
                 }
             }
             if x0 < x1 {
-                prefetch_run_start(self.source, &self.run_sources(y, x0), x1 - x0);
+                prefetch_run_start(&self.run_sources(y, x0), x1 - x0);
             }
             x = x1;
         }
@@ -1089,18 +1119,18 @@ impl StepContext<'_> {
         let (nx, ny) = (self.nx, self.ny);
         for (q, &(cx, cy)) in VELOCITIES.iter().enumerate() {
             let (sx, sy) = (wrap(x, -cx, nx), wrap(y, -cy, ny));
-            prefetch(self.source, (sy * 9 + q) * nx + sx);
+            prefetch(self.source.row(sy), q * nx + sx);
         }
     }
 
     /// Where the run of row `y` starting at column `x0 > 0` reads each direction: the
-    /// index in `source` of the population pulled by its first cell.
-    fn run_sources(&self, y: usize, x0: usize) -> [usize; 9] {
+    /// source row's populations from the one its first cell pulls on to the row's end.
+    fn run_sources(&self, y: usize, x0: usize) -> [&'s [f32]; 9] {
         let (nx, ny) = (self.nx, self.ny);
         std::array::from_fn(|q| {
             let (cx, cy) = VELOCITIES[q];
-            let sy = (y + ny).wrapping_add_signed(-cy as isize) % ny;
-            ((sy * 9 + q) * nx + x0).wrapping_add_signed(-cx as isize)
+            let row = self.source.row(wrap(y, -cy, ny));
+            &row[(q * nx + x0).wrapping_add_signed(-cx as isize)..]
         })
     }
 
@@ -1119,10 +1149,10 @@ impl StepContext<'_> {
             for (p, link) in node.links.iter().enumerate().skip(1) {
                 let Some(link) = link else { continue };
                 let q = OPPOSITE[p];
-                let outgoing = self.source[(y * 9 + q) * nx + x] as f64 + WEIGHTS[q];
+                let outgoing = self.source.at(y, q * nx + x) as f64 + WEIGHTS[q];
                 let incoming = match rebuilt {
                     Some(rebuilt) => rebuilt.population(p, link, self.body_mass),
-                    None => bounce_from_body(self.source, self.cells, link, nx, ny, x, y, p),
+                    None => bounce_from_body(&self.source, self.cells, link, nx, ny, x, y, p),
                 };
                 let (cx, cy) = (VELOCITIES[q].0 as f64, VELOCITIES[q].1 as f64);
                 let (wx, wy) = link.velocity;
@@ -1203,10 +1233,12 @@ impl StepContext<'_> {
     /// The populations (full values) that fluid cell `(x, y)` pulls from its neighbours,
     /// bounced back from walls and bodies and reflected by slip walls.
     fn pull(&self, x: usize, y: usize) -> [f64; 9] {
-        let (nx, ny, source, cells) = (self.nx, self.ny, self.source, self.cells);
+        let (nx, ny, source, cells) = (self.nx, self.ny, &self.source, self.cells);
         // Periodic neighbours without division: index [c + 1] is the row (column) that a
         // population moving with velocity c comes from.
-        let rows = [(y + 1) % ny, y, (y + ny - 1) % ny];
+        let rows = [wrap(y, 1, ny), y, wrap(y, -1, ny)];
+        let source_rows = rows.map(|row| source.row(row));
+        let own = source_rows[1];
         let left = if x == 0 { nx - 1 } else { x - 1 };
         let right = if x + 1 == nx { 0 } else { x + 1 };
         let columns = [right, x, left];
@@ -1215,38 +1247,39 @@ impl StepContext<'_> {
             let (cx, cy) = VELOCITIES[q];
             let sx = columns[(cx + 1) as usize];
             let sy = rows[(cy + 1) as usize];
+            let pulled_row = source_rows[(cy + 1) as usize];
             if let Some(link) = links.and_then(|links| links[q].as_ref()) {
                 // Also across a part too thin to hold a cell between two fluid nodes.
                 return bounce_from_body(source, cells, link, nx, ny, x, y, q);
             }
             match cells[sy * nx + sx] {
                 Cell::Fluid | Cell::Inlet | Cell::Outlet | Cell::OpenTop | Cell::Coupled => {
-                    source[(sy * 9 + q) * nx + sx] as f64 + WEIGHTS[q]
+                    pulled_row[q * nx + sx] as f64 + WEIGHTS[q]
                 }
                 Cell::Wall(wx, wy) => {
                     let back = OPPOSITE[q];
                     let moving = moving_wall_term(q, wx as f64, wy as f64);
-                    source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back] + moving
+                    own[back * nx + x] as f64 + WEIGHTS[back] + moving
                 }
                 // A body cell without a link: bounced back at half way, at rest.
                 Cell::Body(_) => {
                     let back = OPPOSITE[q];
-                    source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back]
+                    own[back * nx + x] as f64 + WEIGHTS[back]
                 }
                 // Never next to fluid by construction; a resting wall if it were.
                 Cell::Inactive => {
                     let back = OPPOSITE[q];
-                    source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back]
+                    own[back * nx + x] as f64 + WEIGHTS[back]
                 }
                 Cell::SlipWall => {
                     // Mirrored in y: it left (sx, y) toward the wall.
                     let mirrored = MIRROR_Y[q];
                     let beside = cells[y * nx + sx];
                     if cy != 0 && beside.is_open() {
-                        source[(y * 9 + mirrored) * nx + sx] as f64 + WEIGHTS[mirrored]
+                        own[mirrored * nx + sx] as f64 + WEIGHTS[mirrored]
                     } else {
                         let back = OPPOSITE[q];
-                        source[(y * 9 + back) * nx + x] as f64 + WEIGHTS[back]
+                        own[back * nx + x] as f64 + WEIGHTS[back]
                     }
                 }
             }
@@ -1254,28 +1287,148 @@ impl StepContext<'_> {
     }
 }
 
-/// Calls `update` with each row's number and its slices of the population (`9 nx` per row),
-/// density and velocity buffers `rows`, on rayon's threads when `parallel`.
-fn for_each_row(
-    parallel: bool,
-    nx: usize,
-    (populations, rho, ux, uy): (&mut [f32], &mut [f32], &mut [f32], &mut [f32]),
-    update: impl Fn(RowSlices) + Sync + Send,
-) {
-    if parallel {
-        populations
-            .par_chunks_mut(9 * nx)
-            .zip(rho.par_chunks_mut(nx))
-            .zip(ux.par_chunks_mut(nx).zip(uy.par_chunks_mut(nx)))
-            .enumerate()
-            .for_each(update);
-    } else {
-        populations
-            .chunks_mut(9 * nx)
-            .zip(rho.chunks_mut(nx))
-            .zip(ux.chunks_mut(nx).zip(uy.chunks_mut(nx)))
-            .enumerate()
-            .for_each(update);
+/// What every row of a step shares: the step's settings and what the rows read besides the
+/// populations.
+struct RowStep<'a> {
+    /// The step's context, its source unused: each row reads through one of its own.
+    context: StepContext<'a, 'a>,
+    /// The rows copied aside before the step.
+    saved: &'a SavedRows,
+    /// Each row's interior runs.
+    runs: &'a [Vec<(usize, usize)>],
+    params: Params,
+    kernel: RunKernel,
+    absorber: Option<Absorber<'a>>,
+    walk: Walk,
+}
+
+/// A block of consecutive rows of a step: the buffer areas (row-sized places) it owns, from
+/// the area `first_area` on, and its rows of density and velocity.
+struct BlockSlices<'a> {
+    areas: &'a mut [f32],
+    first_area: usize,
+    rows: std::ops::Range<usize>,
+    rho: &'a mut [f32],
+    ux: &'a mut [f32],
+    uy: &'a mut [f32],
+}
+
+impl BlockSlices<'_> {
+    /// The block's rows before `row` and those from it on, each with the areas it writes and
+    /// reads unless saved (the step writes row `y` into `walk.destination_area(y)`).
+    fn split(self, row: usize, walk: Walk, nx: usize) -> (Self, Self) {
+        let area = walk.destination_area(row);
+        let (areas_low, areas_high) = self.areas.split_at_mut((area - self.first_area) * 9 * nx);
+        let cells = (row - self.rows.start) * nx;
+        let (rho_low, rho_high) = self.rho.split_at_mut(cells);
+        let (ux_low, ux_high) = self.ux.split_at_mut(cells);
+        let (uy_low, uy_high) = self.uy.split_at_mut(cells);
+        (
+            Self {
+                areas: areas_low,
+                first_area: self.first_area,
+                rows: self.rows.start..row,
+                rho: rho_low,
+                ux: ux_low,
+                uy: uy_low,
+            },
+            Self {
+                areas: areas_high,
+                first_area: area,
+                rows: row..self.rows.end,
+                rho: rho_high,
+                ux: ux_high,
+                uy: uy_high,
+            },
+        )
+    }
+}
+
+impl RowStep<'_> {
+    /// Steps the rows of `slices`, in blocks starting at `starts` (the first at the slices'
+    /// first row), the blocks in parallel on rayon's threads.
+    fn blocks(&self, slices: BlockSlices, starts: &[usize]) {
+        if starts.len() <= 1 {
+            self.block(slices);
+            return;
+        }
+        let (before, after) = starts.split_at(starts.len() / 2);
+        let (low, high) = slices.split(after[0], self.walk, self.context.nx);
+        rayon::join(|| self.blocks(low, before), || self.blocks(high, after));
+    }
+
+    /// Steps the rows of one block in the order of the walk.
+    fn block(&self, slices: BlockSlices) {
+        let BlockSlices {
+            areas,
+            first_area,
+            rows,
+            rho,
+            ux,
+            uy,
+        } = slices;
+        let nx = self.context.nx;
+        let row = 9 * nx;
+        let moments = |y: usize| (y - rows.start) * nx..(y - rows.start + 1) * nx;
+        match self.walk {
+            Walk::Upward => {
+                for y in rows.clone() {
+                    let area = y - first_area;
+                    let (written, unread) = areas.split_at_mut((area + 1) * row);
+                    let source = Source::rows(unread, y + 1, self.walk, self.saved, row);
+                    let cells = moments(y);
+                    let out = RowOut {
+                        populations: &mut written[area * row..],
+                        rho: &mut rho[cells.clone()],
+                        ux: &mut ux[cells.clone()],
+                        uy: &mut uy[cells],
+                    };
+                    self.row(y, (y + 1 < rows.end).then_some(y + 1), source, out);
+                }
+            }
+            Walk::Downward => {
+                for y in rows.clone().rev() {
+                    let area = y + SHIFT_ROWS - first_area;
+                    let (unread, written) = areas.split_at_mut(area * row);
+                    let source = Source::rows(unread, first_area, self.walk, self.saved, row);
+                    let cells = moments(y);
+                    let out = RowOut {
+                        populations: &mut written[..row],
+                        rho: &mut rho[cells.clone()],
+                        ux: &mut ux[cells.clone()],
+                        uy: &mut uy[cells],
+                    };
+                    self.row(y, (y > rows.start).then(|| y - 1), source, out);
+                }
+            }
+        }
+    }
+
+    /// Streams and collides row `y` from `source` into `out`, and prefetches what row `next`,
+    /// the block's next, reads first.
+    fn row(&self, y: usize, next: Option<usize>, source: Source, mut out: RowOut) {
+        let context = self.context.with_source(source);
+        if let Some(next) = next {
+            context.prefetch_row(next, &self.runs[next]);
+        }
+        let mut x = 0;
+        let around = context.neighbourhood(y);
+        for &(x0, x1) in &self.runs[y] {
+            context.general_cells(&mut out, y, x..x0);
+            (self.kernel)(
+                &context.run_sources(y, x0),
+                &mut out,
+                x0,
+                x1 - x0,
+                &self.params,
+                &around,
+            );
+            x = x1;
+        }
+        context.general_cells(&mut out, y, x..context.nx);
+        if let Some(absorber) = &self.absorber {
+            absorber.absorb_row(y, out.populations, out.rho, out.ux, out.uy);
+        }
     }
 }
 
@@ -1296,7 +1449,7 @@ fn wrap(i: usize, step: i32, len: usize) -> usize {
 /// `link`, by linear interpolated bounce-back with the moving-wall term.
 #[allow(clippy::too_many_arguments)]
 fn bounce_from_body(
-    source: &[f32],
+    source: &Source,
     cells: &[Cell],
     link: &Link,
     nx: usize,
@@ -1306,7 +1459,7 @@ fn bounce_from_body(
     p: usize,
 ) -> f64 {
     let q = OPPOSITE[p];
-    let post = |x: usize, y: usize, d: usize| source[(y * 9 + d) * nx + x] as f64 + WEIGHTS[d];
+    let post = |x: usize, y: usize, d: usize| source.at(y, d * nx + x) as f64 + WEIGHTS[d];
     let toward_wall = post(x, y, q);
     let moving = moving_wall_term(p, link.velocity.0, link.velocity.1);
     let fraction = link.fraction;
@@ -1422,6 +1575,87 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A lattice of 10 000 cells (stepped in blocks) with a moving cylinder, a stream across
+    /// the periodic seam, and a sponge, after `steps` steps on a pool of `threads` threads.
+    fn stepped_in_blocks(threads: usize, steps: usize) -> Lattice {
+        use crate::validation::moving::{circle, uniform_box};
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            let mut lattice = uniform_box(125, 80, (0.05, 0.02));
+            lattice.add_body(circle(6.3, (40.2, 30.6), (0.0, 0.01)));
+            lattice.hybrid_share = 0.05;
+            for n in 0..steps {
+                lattice.step();
+                let position = (40.2, 30.6 + 0.01 * (n + 1) as f64);
+                lattice.move_body(0, position, 0.0, (0.0, 0.01), 0.0);
+            }
+            lattice
+        })
+    }
+
+    /// The bits of every fluid cell's populations and moments and of the loads on the
+    /// bodies. A step writes no other cell, and leaves in them whatever the place it writes
+    /// to held: that depends on the way the step walked, and nothing reads it.
+    fn bits(lattice: &Lattice) -> Vec<u64> {
+        let nx = lattice.nx;
+        let mut bits = Vec::new();
+        for y in 0..lattice.ny {
+            for x in (0..nx).filter(|&x| lattice.cell(x, y) == Cell::Fluid) {
+                let cell = y * nx + x;
+                let moments = [lattice.rho[cell], lattice.ux[cell], lattice.uy[cell]];
+                let populations = (0..9).map(|q| lattice.population(x, y, q));
+                bits.extend(
+                    moments
+                        .into_iter()
+                        .chain(populations)
+                        .map(|v| v.to_bits() as u64),
+                );
+            }
+        }
+        for &(fx, fy, moment) in &lattice.body_loads {
+            bits.extend([fx, fy, moment].map(f64::to_bits));
+        }
+        bits
+    }
+
+    /// Asserts that `a` and `b` hold the same bits, saying how many differ.
+    fn assert_same_bits(a: &Lattice, b: &Lattice) {
+        let (a, b) = (bits(a), bits(b));
+        assert_eq!(a.len(), b.len());
+        let differ = a.iter().zip(&b).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "{differ} of {} values differ", a.len());
+    }
+
+    #[test]
+    fn the_in_place_step_gives_the_same_bits_in_any_blocks() {
+        // 4 blocks of rows (one thread) against 5 (80 rows of at least 16, three threads):
+        // different block boundaries and so different saved rows, over both walks.
+        let (one, three) = (stepped_in_blocks(1, 7), stepped_in_blocks(3, 7));
+        assert_same_bits(&one, &three);
+        assert!(
+            one.body_loads[0].0.abs() > 0.0,
+            "the cylinder feels a force"
+        );
+    }
+
+    #[test]
+    fn a_restored_lattice_steps_to_the_same_bits() {
+        let mut original = stepped_in_blocks(2, 3);
+        let saved = postcard::to_allocvec(&original).expect("the lattice serializes");
+        let mut restored: Lattice = postcard::from_bytes(&saved).expect("and deserializes");
+        assert_same_bits(&original, &restored);
+        // The original steps down the buffer from here, the restored one (loaded without the
+        // margin) up it.
+        for _ in 0..2 {
+            original.step();
+            restored.step();
+        }
+        assert_same_bits(&original, &restored);
     }
 
     #[test]

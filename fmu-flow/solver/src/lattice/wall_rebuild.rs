@@ -40,6 +40,7 @@
 //! populations as the ones that came from the body, so the force is the momentum the fluid
 //! received.
 
+use super::source::Source;
 use super::{Cell, StepContext, wrap};
 use crate::collision::{
     OPPOSITE, VELOCITIES, WEIGHTS, equilibrium, forced_stress, moving_wall_term, stress_part,
@@ -168,7 +169,7 @@ pub(super) fn rebuild_wall_nodes(
         for (p, link) in node.links.iter().enumerate() {
             let Some(link) = link else { continue };
             let body = &mut mass[link.body as usize];
-            body.owed += sent_toward_wall(context.source, nx, (x, y), p, link);
+            body.owed += sent_toward_wall(&context.source, nx, (x, y), p, link);
             match rebuilt {
                 RebuiltNode::Rebuilt { scaled, force } => {
                     body.owed -= force[p];
@@ -185,19 +186,19 @@ pub(super) fn rebuild_wall_nodes(
 /// last step's), plus the moving surface's displacement (lattice units).
 #[inline]
 fn sent_toward_wall(
-    source: &[f32],
+    source: &Source,
     nx: usize,
     (x, y): (usize, usize),
     p: usize,
     link: &Link,
 ) -> f64 {
     let toward_wall = OPPOSITE[p];
-    source[(y * 9 + toward_wall) * nx + x] as f64
+    source.at(y, toward_wall * nx + x) as f64
         + WEIGHTS[toward_wall]
         + moving_wall_term(p, link.velocity.0, link.velocity.1)
 }
 
-impl StepContext<'_> {
+impl StepContext<'_, '_> {
     /// The populations arriving at wall node `node` from bodies, rebuilt (see the module
     /// docs) before the mass scale, or bounced back where no link has a fluid node behind it.
     fn rebuild_node(&self, node: &LinkedNode) -> RebuiltNode {
@@ -469,7 +470,7 @@ mod tests {
             let mut node_net = 0.0;
             for (p, link) in node.links.iter().enumerate() {
                 let Some(link) = link else { continue };
-                let out = sent_toward_wall(before, nx, (x, y), p, link);
+                let out = sent_toward_wall(&Source::whole(before, 9 * nx), nx, (x, y), p, link);
                 let back = rebuilt.population(p, link, &lattice.body_mass);
                 sent[link.body as usize] += out;
                 net[link.body as usize] += back - out;
@@ -497,7 +498,7 @@ mod tests {
         for _ in 0..300 {
             lattice.step();
         }
-        let before = lattice.populations.clone();
+        let before = lattice.population_buffer().to_vec();
         lattice.step();
         let (per_body, largest_node) = exchanged_mass(&lattice, &before);
         println!("per body {per_body:?}, largest node {largest_node:.2e}");
