@@ -83,13 +83,13 @@ pub use far_field::FarField;
 /// than the rows' work (a finest refinement block around the wing takes a few thousand).
 const PARALLEL_CELLS: usize = 8192;
 
-/// Rows per block of a parallel step, at least: a block boundary costs four saved rows
+/// Rows per block of a parallel step, at least: a block boundary costs three saved rows
 /// (`populations::SavedRows`).
 const BLOCK_ROWS: usize = 16;
 
 /// Blocks of rows per thread in a parallel step: more than one, so that a thread that the
-/// machine slows down leaves its other blocks to the rest.
-const BLOCKS_PER_THREAD: usize = 4;
+/// machine slows down leaves its other block to the rest.
+const BLOCKS_PER_THREAD: usize = 2;
 
 /// The direction with the y component of each direction reversed.
 const MIRROR_Y: [usize; 9] = [0, 1, 4, 3, 2, 8, 7, 6, 5];
@@ -1633,7 +1633,7 @@ mod tests {
 
     #[test]
     fn the_in_place_step_gives_the_same_bits_in_any_blocks() {
-        // 4 blocks of rows (one thread) against 5 (80 rows of at least 16, three threads):
+        // 2 blocks of rows (one thread) against 5 (80 rows of at least 16, three threads):
         // different block boundaries and so different saved rows, over both walks.
         let (one, three) = (stepped_in_blocks(1, 7), stepped_in_blocks(3, 7));
         assert_same_bits(&one, &three);

@@ -170,8 +170,9 @@ pub(super) struct SavedRows {
 impl SavedRows {
     /// Copies from `buffer` (walked by `walk`, rows of `row` values) the rows that the step
     /// of `ny` rows in blocks starting at `block_starts` (the first at 0) must read from a
-    /// copy: the first and last two rows, which the periodic seam reads across the lattice,
-    /// and the two rows either side of every boundary between blocks.
+    /// copy: the first and the last row, which the periodic seam reads across the lattice,
+    /// and at each boundary `b` between blocks the three rows that one block overwrites before
+    /// the other has read them (`b - 2` to `b` walking up, `b - 1` to `b + 1` walking down).
     pub(super) fn save(
         &mut self,
         buffer: &[f32],
@@ -193,11 +194,14 @@ impl SavedRows {
                     .extend_from_slice(&buffer[area * row..(area + 1) * row]);
             }
         };
-        for y in [0, 1, -2, -1] {
-            mark(y);
-        }
+        mark(0);
+        mark(-1);
+        let first = match walk {
+            Walk::Upward => -2,
+            Walk::Downward => -1,
+        };
         for &start in block_starts.iter().skip(1) {
-            for offset in -2..2 {
+            for offset in first..first + 3 {
                 mark(start as isize + offset);
             }
         }
