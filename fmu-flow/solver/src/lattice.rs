@@ -1094,15 +1094,21 @@ impl<'a, 's> StepContext<'a, 's> {
         Some((hybrid.share, strain))
     }
     /// Prefetches what row `y`, whose interior runs are `runs`, will read first: the start
-    /// of each run's nine source streams and the populations its general cells pull by plain
-    /// streaming. Called one row ahead, it has the lines arrive while the row before is
-    /// updated; without it the general cells of the periodic seam, whose sources lie at the
-    /// far ends of three rows, waited on memory (docs/performance.md).
+    /// of each run's nine source streams and the populations that the general cells at
+    /// either end of each gap between runs pull by plain streaming. Called one row ahead, it
+    /// has the lines arrive while the row before is updated; without it the general cells of
+    /// the periodic seam, whose sources lie at the far ends of three rows, waited on memory
+    /// (docs/performance.md). A long gap is mostly cells that are not fluid (a body, a
+    /// refined region's interior), and only its ends are looked at.
     fn prefetch_row(&self, y: usize, runs: &[(usize, usize)]) {
+        /// Cells looked at from either end of a gap.
+        const GAP_ENDS: usize = 3;
         let nx = self.nx;
         let mut x = 0;
         for &(x0, x1) in runs.iter().chain(std::iter::once(&(nx, nx))) {
-            for gap in x..x0 {
+            let ends =
+                (x..x0.min(x + GAP_ENDS)).chain(x0.saturating_sub(GAP_ENDS).max(x + GAP_ENDS)..x0);
+            for gap in ends {
                 if self.cells[y * nx + gap] == Cell::Fluid {
                     self.prefetch_sources(gap, y);
                 }

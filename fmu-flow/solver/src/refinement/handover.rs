@@ -14,6 +14,11 @@ use super::{Block, Pass};
 use crate::collision::{Moments, VELOCITIES};
 use crate::lattice::{Cell, Lattice};
 
+/// Copies per piece of a plan that rayon's threads share: a large block's ring takes tens of
+/// thousands per step, which one thread alone spent a sixth of the refined benchmark's time
+/// on while the other waited (docs/performance.md); a small block's stay on one thread.
+const PARALLEL_COPIES: usize = 2048;
+
 /// One population a ghost cell takes from its parent in explosion.
 #[derive(Clone, Copy, Debug)]
 struct GhostCopy {
@@ -112,6 +117,14 @@ impl ExplodePlan {
                     });
                 }
             }
+            // In the order of their targets, so that a plan splits into pieces that write
+            // disjoint parts of the block's buffer; each target is written once.
+            copies.sort_by_key(|copy| copy.target);
+            debug_assert!(
+                copies
+                    .windows(2)
+                    .all(|pair| pair[0].target < pair[1].target)
+            );
             copies
         });
         Self { substeps }
@@ -121,22 +134,48 @@ impl ExplodePlan {
     /// first (`substep` 0) or second (1) step of the parent's step.
     pub(super) fn apply(&self, substep: usize, coarse: &Lattice, fine: &mut Lattice) {
         let (source, cells) = (coarse.population_buffer(), coarse.cell_buffer());
-        let target = fine.population_buffer_mut();
-        for copy in &self.substeps[substep] {
-            let (from, slope) = match copy.behind {
-                Some((population, cell, slope)) if cells[cell] == Cell::Fluid => {
-                    (population, slope)
-                }
-                _ => copy.home,
-            };
-            let linear = match slope {
-                Some(s) if cells[s.ahead.1] == Cell::Fluid && cells[s.back.1] == Cell::Fluid => {
-                    s.weight * (source[s.ahead.0] - source[s.back.0])
-                }
-                _ => 0.0,
-            };
-            target[copy.target] = source[from] + linear;
-        }
+        fill_ghosts(
+            &self.substeps[substep],
+            source,
+            cells,
+            fine.population_buffer_mut(),
+            0,
+        );
+    }
+}
+
+/// Carries out `copies` (in the order of their targets) from the parent's populations
+/// `source` and cells `cells` into `target`, the block's buffer from index `first` on; in
+/// pieces on rayon's threads when there are many.
+fn fill_ghosts(
+    copies: &[GhostCopy],
+    source: &[f32],
+    cells: &[Cell],
+    target: &mut [f32],
+    first: usize,
+) {
+    if copies.len() >= 2 * PARALLEL_COPIES {
+        let middle = copies.len() / 2;
+        let split = copies[middle].target - first;
+        let (low, high) = target.split_at_mut(split);
+        rayon::join(
+            || fill_ghosts(&copies[..middle], source, cells, low, first),
+            || fill_ghosts(&copies[middle..], source, cells, high, first + split),
+        );
+        return;
+    }
+    for copy in copies {
+        let (from, slope) = match copy.behind {
+            Some((population, cell, slope)) if cells[cell] == Cell::Fluid => (population, slope),
+            _ => copy.home,
+        };
+        let linear = match slope {
+            Some(s) if cells[s.ahead.1] == Cell::Fluid && cells[s.back.1] == Cell::Fluid => {
+                s.weight * (source[s.ahead.0] - source[s.back.0])
+            }
+            _ => 0.0,
+        };
+        target[copy.target - first] = source[from] + linear;
     }
 }
 
