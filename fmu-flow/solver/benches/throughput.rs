@@ -11,8 +11,10 @@
 //! nine f32 populations read and nine written (72 B), density and velocity written as f32
 //! (12 B). The fast path reads no cell tags (it walks precomputed runs of interior cells); the
 //! few cells of the general path (next to the body, the periodic seam) are not counted
-//! separately. The write-allocate reads of the twelve written arrays (48 B more) are not
-//! counted, although the triad's figure counts its own: the limit errs on the high side.
+//! separately. The populations are streamed in place, over lines the step read a row earlier,
+//! so their stores cause no write-allocate reads; those of the three moment arrays (12 B
+//! more) are not counted, although the triad's figure counts its own: the limit errs on the
+//! high side.
 //!
 //! Three cases: a cylinder towed through fluid at rest (the case of the figures), the
 //! same cylinder heaving across a free stream of 0.05, as the Flow FMU runs its parts, and

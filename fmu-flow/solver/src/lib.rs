@@ -30,8 +30,8 @@ pub mod kinematics;
 pub mod lattice;
 mod links;
 pub mod output;
-#[cfg(feature = "validation")]
 mod prefetch;
+#[cfg(feature = "validation")]
 pub mod prescribed_stop;
 pub mod quasi_steady;
 pub mod refinement;
