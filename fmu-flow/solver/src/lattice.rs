@@ -197,6 +197,14 @@ pub struct Lattice {
     /// Scratch list for rebuilding one row's runs without allocating.
     #[serde(skip)]
     spare_runs: Vec<(usize, usize)>,
+    /// The general path: per row, the column ranges `[x0, x1)` of fluid cells outside the
+    /// interior runs, rebuilt with the runs. A row through a body or a refined region's
+    /// interior has long stretches of cells that are neither; the step skips them.
+    #[serde(skip)]
+    general_spans: Vec<Vec<(usize, usize)>>,
+    /// Scratch list for rebuilding one row's general spans without allocating.
+    #[serde(skip)]
+    spare_spans: Vec<(usize, usize)>,
     /// Scratch list of a polygon's placed vertices, for marking its cells.
     #[serde(skip)]
     placed_outline: Vec<(f64, f64)>,
@@ -278,6 +286,8 @@ impl Lattice {
             uncovered: Vec::new(),
             runs: Vec::new(),
             spare_runs: Vec::new(),
+            general_spans: Vec::new(),
+            spare_spans: Vec::new(),
             placed_outline: Vec::new(),
             row_crossings: Vec::new(),
             wall_rebuilds: Vec::new(),
@@ -711,6 +721,9 @@ impl Lattice {
             + bytes(&self.runs)
             + self.runs.iter().map(bytes).sum::<usize>()
             + bytes(&self.spare_runs)
+            + bytes(&self.general_spans)
+            + self.general_spans.iter().map(bytes).sum::<usize>()
+            + bytes(&self.spare_spans)
             + bytes(&self.placed_outline)
             + bytes(&self.row_crossings)
             + bytes(&self.wall_rebuilds)
@@ -806,6 +819,7 @@ impl Lattice {
             context: context.with_source(Source::whole(&[], row)),
             saved: &self.saved_rows,
             runs: &self.runs,
+            general_spans: &self.general_spans,
             params,
             kernel: run_kernel(&params),
             absorber,
@@ -826,11 +840,13 @@ impl Lattice {
         self.open_boundaries();
     }
 
-    /// Recomputes the interior runs of every row.
+    /// Recomputes the interior runs and general spans of every row.
     fn rebuild_all_runs(&mut self) {
         self.runs.resize_with(self.ny, Vec::new);
+        self.general_spans.resize_with(self.ny, Vec::new);
         for y in 0..self.ny {
             self.runs[y].clear();
+            self.general_spans[y].clear();
             self.rebuild_runs(y, 0..self.nx);
         }
     }
@@ -863,6 +879,13 @@ impl Lattice {
     /// periodic wrap is) of fluid cells whose eight neighbours are fluid, inlet or outlet
     /// cells, so that plain streaming fills all their populations.
     fn rebuild_runs(&mut self, y: usize, columns: std::ops::Range<usize>) {
+        self.rebuild_interior_runs(y, columns.clone());
+        self.rebuild_general_spans(y, columns);
+    }
+
+    /// Recomputes the interior runs of row `y` in the columns `columns` (see
+    /// [`Lattice::rebuild_runs`]).
+    fn rebuild_interior_runs(&mut self, y: usize, columns: std::ops::Range<usize>) {
         let (nx, ny) = (self.nx, self.ny);
         let (lo, hi) = (columns.start.max(1), columns.end.min(nx.saturating_sub(1)));
         if lo >= hi {
@@ -889,16 +912,7 @@ impl Lattice {
         let old = &self.runs[y];
         let mut runs = std::mem::take(&mut self.spare_runs);
         runs.clear();
-        // Appends `[x0, x1)`, joining it to the last run if they touch.
-        let push = |runs: &mut Vec<(usize, usize)>, (x0, x1): (usize, usize)| {
-            if x0 >= x1 {
-                return;
-            }
-            match runs.last_mut() {
-                Some(last) if last.1 == x0 => last.1 = x1,
-                _ => runs.push((x0, x1)),
-            }
-        };
+        let push = push_joined;
         // The old runs, clipped to the columns before the window, then the window's own
         // runs, then the old runs clipped to the columns after it.
         for &(x0, x1) in old.iter().take_while(|run| run.0 < lo) {
@@ -919,6 +933,41 @@ impl Lattice {
             push(&mut runs, (x0.max(hi), x1));
         }
         self.spare_runs = std::mem::replace(&mut self.runs[y], runs);
+    }
+
+    /// Recomputes the general spans of row `y` in the columns `columns` from its cells and
+    /// its (rebuilt) interior runs, keeping its spans outside them.
+    fn rebuild_general_spans(&mut self, y: usize, columns: std::ops::Range<usize>) {
+        let nx = self.nx;
+        let (lo, hi) = (columns.start, columns.end.min(nx));
+        if lo >= hi {
+            return;
+        }
+        let here = &self.cells[y * nx..(y + 1) * nx];
+        let mut runs = self.runs[y].iter().skip_while(|run| run.1 <= lo).peekable();
+        let old = &self.general_spans[y];
+        let mut spans = std::mem::take(&mut self.spare_spans);
+        spans.clear();
+        for &(x0, x1) in old.iter().take_while(|span| span.0 < lo) {
+            push_joined(&mut spans, (x0, x1.min(lo)));
+        }
+        let mut start = None;
+        for (x, &cell) in here.iter().enumerate().take(hi).skip(lo) {
+            while runs.next_if(|run| run.1 <= x).is_some() {}
+            let in_run = runs.peek().is_some_and(|run| run.0 <= x);
+            if !in_run && cell == Cell::Fluid {
+                start.get_or_insert(x);
+            } else if let Some(x0) = start.take() {
+                push_joined(&mut spans, (x0, x));
+            }
+        }
+        if let Some(x0) = start {
+            push_joined(&mut spans, (x0, hi));
+        }
+        for &(x0, x1) in old.iter().skip_while(|span| span.1 <= hi) {
+            push_joined(&mut spans, (x0.max(hi), x1));
+        }
+        self.spare_spans = std::mem::replace(&mut self.general_spans[y], spans);
     }
 
     /// The non-equilibrium stress `sum_i c_i c_i (f_i - f_i^eq)` (xx, yy, xy) of cell `(x, y)`
@@ -1093,30 +1142,20 @@ impl<'a, 's> StepContext<'a, 's> {
         ];
         Some((hybrid.share, strain))
     }
-    /// Prefetches what row `y`, whose interior runs are `runs`, will read first: the start
-    /// of each run's nine source streams and the populations that the general cells at
-    /// either end of each gap between runs pull by plain streaming. Called one row ahead, it
-    /// has the lines arrive while the row before is updated; without it the general cells of
-    /// the periodic seam, whose sources lie at the far ends of three rows, waited on memory
-    /// (docs/performance.md). A long gap is mostly cells that are not fluid (a body, a
-    /// refined region's interior), and only its ends are looked at.
-    fn prefetch_row(&self, y: usize, runs: &[(usize, usize)]) {
-        /// Cells looked at from either end of a gap.
-        const GAP_ENDS: usize = 3;
-        let nx = self.nx;
-        let mut x = 0;
-        for &(x0, x1) in runs.iter().chain(std::iter::once(&(nx, nx))) {
-            let ends =
-                (x..x0.min(x + GAP_ENDS)).chain(x0.saturating_sub(GAP_ENDS).max(x + GAP_ENDS)..x0);
-            for gap in ends {
-                if self.cells[y * nx + gap] == Cell::Fluid {
-                    self.prefetch_sources(gap, y);
-                }
+    /// Prefetches what row `y`, whose interior runs are `runs` and general spans `spans`,
+    /// will read first: the start of each run's nine source streams and the populations its
+    /// general cells pull by plain streaming. Called one row ahead, it has the lines arrive
+    /// while the row before is updated; without it the general cells of the periodic seam,
+    /// whose sources lie at the far ends of three rows, waited on memory
+    /// (docs/performance.md).
+    fn prefetch_row(&self, y: usize, runs: &[(usize, usize)], spans: &[(usize, usize)]) {
+        for &(x0, x1) in spans {
+            for x in x0..x1 {
+                self.prefetch_sources(x, y);
             }
-            if x0 < x1 {
-                prefetch_run_start(&self.run_sources(y, x0), x1 - x0);
-            }
-            x = x1;
+        }
+        for &(x0, x1) in runs {
+            prefetch_run_start(&self.run_sources(y, x0), x1 - x0);
         }
     }
 
@@ -1177,8 +1216,8 @@ impl<'a, 's> StepContext<'a, 's> {
         }
     }
 
-    /// Streams and collides the fluid cells `xs` of row `y` one by one, with every kind of
-    /// neighbour and the `f64` collision.
+    /// Streams and collides the fluid cells `xs` of row `y` (a general span) one by one,
+    /// with every kind of neighbour and the `f64` collision.
     fn general_cells(&self, out: &mut RowOut, y: usize, xs: std::ops::Range<usize>) {
         let nx = self.nx;
         for x in xs {
@@ -1302,6 +1341,8 @@ struct RowStep<'a> {
     saved: &'a SavedRows,
     /// Each row's interior runs.
     runs: &'a [Vec<(usize, usize)>],
+    /// Each row's general spans.
+    general_spans: &'a [Vec<(usize, usize)>],
     params: Params,
     kernel: RunKernel,
     absorber: Option<Absorber<'a>>,
@@ -1415,12 +1456,13 @@ impl RowStep<'_> {
     fn row(&self, y: usize, next: Option<usize>, source: Source, mut out: RowOut) {
         let context = self.context.with_source(source);
         if let Some(next) = next {
-            context.prefetch_row(next, &self.runs[next]);
+            context.prefetch_row(next, &self.runs[next], &self.general_spans[next]);
         }
-        let mut x = 0;
+        for &(x0, x1) in &self.general_spans[y] {
+            context.general_cells(&mut out, y, x0..x1);
+        }
         let around = context.neighbourhood(y);
         for &(x0, x1) in &self.runs[y] {
-            context.general_cells(&mut out, y, x..x0);
             (self.kernel)(
                 &context.run_sources(y, x0),
                 &mut out,
@@ -1429,12 +1471,22 @@ impl RowStep<'_> {
                 &self.params,
                 &around,
             );
-            x = x1;
         }
-        context.general_cells(&mut out, y, x..context.nx);
         if let Some(absorber) = &self.absorber {
             absorber.absorb_row(y, out.populations, out.rho, out.ux, out.uy);
         }
+    }
+}
+
+/// Appends the column range `[x0, x1)` to `ranges`, joining it to the last if they touch;
+/// an empty range adds nothing.
+fn push_joined(ranges: &mut Vec<(usize, usize)>, (x0, x1): (usize, usize)) {
+    if x0 >= x1 {
+        return;
+    }
+    match ranges.last_mut() {
+        Some(last) if last.1 == x0 => last.1 = x1,
+        _ => ranges.push((x0, x1)),
     }
 }
 
@@ -1677,10 +1729,23 @@ mod tests {
         for n in 1..40 {
             let position = (10.2 + 0.5 * n as f64, 4.1 + 0.4 * n as f64);
             lattice.move_body(0, position, 0.0, (0.5, 0.4), 0.0);
-            let incremental = lattice.runs.clone();
+            let incremental = (lattice.runs.clone(), lattice.general_spans.clone());
             lattice.rebuild_all_runs();
-            assert_eq!(incremental, lattice.runs, "after move {n}");
+            let rebuilt = (lattice.runs.clone(), lattice.general_spans.clone());
+            assert_eq!(incremental, rebuilt, "after move {n}");
         }
         assert_eq!(lattice.runs[20].len(), 2, "the body splits its rows");
+        // Every fluid cell lies in a run or a general span, and no other cell in either.
+        for y in 0..lattice.ny {
+            let ranges = lattice.runs[y].iter().chain(&lattice.general_spans[y]);
+            let mut covered = vec![0; lattice.nx];
+            for &(x0, x1) in ranges {
+                covered[x0..x1].iter_mut().for_each(|count| *count += 1);
+            }
+            for (x, &count) in covered.iter().enumerate() {
+                let fluid = lattice.cell(x, y) == Cell::Fluid;
+                assert_eq!(count, usize::from(fluid), "cell ({x}, {y})");
+            }
+        }
     }
 }
