@@ -2,8 +2,9 @@
 //! of the production step (recursive regularized collision with Smagorinsky, one moving
 //! cylinder) on a
 //! 1000 x 1000 lattice with 1 and 2 threads, next to the memory-bandwidth limit of the same
-//! kernel: a triad loop `a = b + s c` measures the bandwidth in the same run, and the limit is
-//! that bandwidth over the kernel's bytes per cell update. Each case also gives the memory its
+//! kernel: a triad loop `a = b + s c` measures the bandwidth in the same run, right before
+//! and right after each case, and the limit is that bandwidth over the kernel's bytes per
+//! cell update. Each case also gives the memory its
 //! lattices hold on the heap per cell (`Lattice::heap_bytes`; a refined grid's cells of every
 //! level counted once).
 //!
@@ -28,10 +29,13 @@
 //! case (`docs/validation.md#solver-speed`).
 //!
 //! The development machines are virtual and share their host: one run's figures scatter by
-//! a factor of up to two. Each case is therefore timed in blocks of ten steps, and the table
-//! gives the best block (the machine's capability: noise only ever slows a block down) and
-//! the median; the triad, likewise, is the best of six passes, so best is compared with
-//! best.
+//! a factor of up to two, and the bandwidth they get changes over seconds. Each case is
+//! therefore timed in blocks of ten steps, and the table gives the best block (the machine's
+//! capability: noise only ever slows a block down) and the median; the triad, likewise, is
+//! the best of six passes, three right before the case and three right after, so best is
+//! compared with best of the same few seconds. (Measured once per thread count after all
+//! the cases, the triad once caught a fast spell that none of the cases had: 75 GB/s on two
+//! threads against 45 to 54 in the runs before.)
 //!
 //! Usage: throughput [--steps N] [--side N] (default 100 steps per thread count, a lattice of
 //! 1000 x 1000; at a side of about 100 the lattice fits a 1 MB L2 cache, though the body and
@@ -97,35 +101,36 @@ fn main() {
                 std::process::exit(1);
             }
         };
-        let (at_rest, in_stream, refined, car, square, bandwidth) = pool.install(|| {
-            (
-                lattice_mlups(side, steps, 0.0),
-                lattice_mlups(side, steps, 0.05),
-                refined_mlups(side, steps),
-                car_mlups(steps),
-                square_seconds_per_convective_time(),
-                triad_bandwidth(),
-            )
+        let (cases, square) = pool.install(|| {
+            let mut triad = Triad::new();
+            let at_rest = triad.beside(|| Ok(lattice_mlups(side, steps, 0.0)));
+            let in_stream = triad.beside(|| Ok(lattice_mlups(side, steps, 0.05)));
+            let refined = triad.beside(|| Ok(refined_mlups(side, steps)));
+            let car = triad.beside(|| car_mlups(steps));
+            let cases = [
+                ("towed, fluid at rest", at_rest),
+                ("heaving in a stream", in_stream),
+                ("heaving, 2 levels", refined),
+                ("car braking, 4 levels", car),
+            ];
+            (cases, square_seconds_per_convective_time())
         });
-        let (car, square) = match (car, square) {
-            (Ok(car), Ok(square)) => (car, square),
-            (Err(error), _) | (_, Err(error)) => {
-                eprintln!("cannot run the flow: {error}");
-                std::process::exit(1);
-            }
-        };
-        let limit = bandwidth / bytes_per_update / 1e6;
-        for (case, measured) in [
-            ("towed, fluid at rest", at_rest),
-            ("heaving in a stream", in_stream),
-            ("heaving, 2 levels", refined),
-            ("car braking, 4 levels", car),
-        ] {
-            let Measured {
-                best,
-                median,
-                bytes_per_cell,
-            } = measured;
+        for (case, measured) in cases {
+            let (
+                Measured {
+                    best,
+                    median,
+                    bytes_per_cell,
+                },
+                bandwidth,
+            ) = match measured {
+                Ok(measured) => measured,
+                Err(error) => {
+                    eprintln!("cannot run the flow: {error}");
+                    std::process::exit(1);
+                }
+            };
+            let limit = bandwidth / bytes_per_update / 1e6;
             println!(
                 "{threads:>8} {case:>20} {best:>12.1} {median:>12.1} {:>11.2} {limit:>12.1} {:>8.1}% {:>8.1}% {bytes_per_cell:>7.1}",
                 bandwidth / 1e9,
@@ -133,6 +138,13 @@ fn main() {
                 100.0 * median / limit
             );
         }
+        let square = match square {
+            Ok(square) => square,
+            Err(error) => {
+                eprintln!("cannot run the flow: {error}");
+                std::process::exit(1);
+            }
+        };
         squares.push((threads, square));
     }
     for (threads, seconds) in squares {
@@ -350,25 +362,61 @@ fn best_and_median(mut rates: Vec<f64>) -> (f64, f64) {
     (rates[rates.len() - 1], rates[rates.len() / 2])
 }
 
-/// Bytes per second of the triad `a = b + s c` on f32 arrays of 32 M elements (128 MB each,
-/// far beyond the caches), counting the write-allocate read of `a`: 16 B per element.
-fn triad_bandwidth() -> f64 {
-    let n = 32 << 20;
-    let (mut a, b, c) = (vec![0.0f32; n], vec![1.0f32; n], vec![2.0f32; n]);
-    let chunk = 1 << 16;
-    let mut best = f64::MAX;
-    for repeat in 0..6 {
-        let s = 0.5 + repeat as f32;
-        let began = Instant::now();
-        a.par_chunks_mut(chunk)
-            .zip(b.par_chunks(chunk).zip(c.par_chunks(chunk)))
-            .for_each(|(a, (b, c))| {
-                for ((a, b), c) in a.iter_mut().zip(b).zip(c) {
-                    *a = b + s * c;
-                }
-            });
-        best = best.min(began.elapsed().as_secs_f64());
-        std::hint::black_box(&a);
+/// The triad `a = b + s c` on f32 arrays of 32 M elements (128 MB each, far beyond the
+/// caches), for the memory bandwidth beside each case.
+struct Triad {
+    a: Vec<f32>,
+    b: Vec<f32>,
+    c: Vec<f32>,
+    /// Passes so far, for the factor `s`.
+    passes: usize,
+}
+
+impl Triad {
+    /// Passes before and after a case.
+    const PASSES: usize = 3;
+
+    /// The arrays, written once so that their pages are in place.
+    fn new() -> Self {
+        let n = 32 << 20;
+        let mut triad = Self {
+            a: vec![0.0; n],
+            b: vec![1.0; n],
+            c: vec![2.0; n],
+            passes: 0,
+        };
+        triad.bandwidth();
+        triad
     }
-    16.0 * n as f64 / best
+
+    /// `case`'s result and the best bandwidth (B/s) of [`Triad::PASSES`] passes right before
+    /// it and as many right after it.
+    fn beside<T>(&mut self, case: impl FnOnce() -> anyhow::Result<T>) -> anyhow::Result<(T, f64)> {
+        let before = self.bandwidth();
+        let result = case()?;
+        Ok((result, before.max(self.bandwidth())))
+    }
+
+    /// The best of [`Triad::PASSES`] passes in bytes per second, counting the write-allocate
+    /// read of `a`: 16 B per element.
+    fn bandwidth(&mut self) -> f64 {
+        let chunk = 1 << 16;
+        let mut best = f64::MAX;
+        for _ in 0..Self::PASSES {
+            self.passes += 1;
+            let s = 0.5 + self.passes as f32;
+            let began = Instant::now();
+            self.a
+                .par_chunks_mut(chunk)
+                .zip(self.b.par_chunks(chunk).zip(self.c.par_chunks(chunk)))
+                .for_each(|(a, (b, c))| {
+                    for ((a, b), c) in a.iter_mut().zip(b).zip(c) {
+                        *a = b + s * c;
+                    }
+                });
+            best = best.min(began.elapsed().as_secs_f64());
+            std::hint::black_box(&self.a);
+        }
+        16.0 * self.a.len() as f64 / best
+    }
 }
