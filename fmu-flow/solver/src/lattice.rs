@@ -2,9 +2,9 @@
 //!
 //! Layout (structure of arrays per row): population `q` of cell `(x, y)` lives at
 //! `(y * 9 + q) * nx + x`, so a row's nine direction arrays are contiguous and blocks of rows
-//! are updated in parallel (rayon) without sharing. Populations are stored as `f32` deviations from the
-//! rest weights (`f - w`), which keeps round-off near the level of the small deviations that
-//! carry the flow. One buffer, streamed in place: the step reads the post-collision
+//! are updated in parallel (rayon) without sharing. Populations are stored as `f32` deviations
+//! from the rest weights (`f - w`), which keeps round-off near the level of the small
+//! deviations that carry the flow. One buffer, streamed in place: the step reads the post-collision
 //! populations of the last step and writes the new ones two rows away, over rows no cell
 //! reads any more (`lattice::populations`), so it neither allocates nor waits on memory for
 //! the lines it writes.
@@ -68,7 +68,7 @@ use crate::sponge::Sponge;
 use crate::units::LATTICE_SOUND_SPEED;
 use crate::wall_function::Road;
 use absorb::Absorber;
-use populations::{Populations, SHIFT_ROWS, SavedRows, Walk};
+use populations::{Populations, SavedRows, Walk};
 use source::Source;
 
 mod absorb;
@@ -762,10 +762,7 @@ impl Lattice {
         self.block_starts
             .extend((0..blocks).map(|block| block * ny / blocks));
         let (walk, buffer) = self.populations.begin_step(row);
-        let window = match walk {
-            Walk::Upward => &buffer[SHIFT_ROWS * row..],
-            Walk::Downward => &buffer[..ny * row],
-        };
+        let window = &buffer[walk.source_area(0) * row..walk.source_area(ny) * row];
         let context = StepContext {
             source: Source::whole(window, row),
             cells: &self.cells,
@@ -1420,7 +1417,7 @@ impl RowStep<'_> {
         match self.walk {
             Walk::Upward => {
                 for y in rows.clone() {
-                    let area = y - first_area;
+                    let area = self.walk.destination_area(y) - first_area;
                     let (written, unread) = areas.split_at_mut((area + 1) * row);
                     let source = Source::rows(unread, y + 1, self.walk, self.saved, row);
                     let cells = moments(y);
@@ -1435,7 +1432,7 @@ impl RowStep<'_> {
             }
             Walk::Downward => {
                 for y in rows.clone().rev() {
-                    let area = y + SHIFT_ROWS - first_area;
+                    let area = self.walk.destination_area(y) - first_area;
                     let (unread, written) = areas.split_at_mut(area * row);
                     let source = Source::rows(unread, first_area, self.walk, self.saved, row);
                     let cells = moments(y);

@@ -21,7 +21,7 @@
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// Rows of margin: how far the rows a step writes lie from those it reads.
-pub(super) const SHIFT_ROWS: usize = 2;
+const SHIFT_ROWS: usize = 2;
 
 /// The populations of a lattice, `9 nx ny` values (population `q` of cell `(x, y)` at
 /// `(y * 9 + q) * nx + x` of [`Populations::window`]) in a buffer with two rows of margin.
