@@ -3,8 +3,8 @@
 //!
 //! A step reads the post-collision populations of the last step and writes the new ones.
 //! With two buffers, every line the step writes is first read from memory (the write-allocate
-//! of a store to a line not in the cache), so the step moved 36 B per cell more than its
-//! 84 B of reads and writes. Here the buffer holds the lattice's rows of `9 nx` populations
+//! of a store to a line not in the cache), so the step moved 48 B per cell more than its
+//! 84 B of reads and writes, 36 B of them for the populations. Here the buffer holds the lattice's rows of `9 nx` populations
 //! plus a margin of two rows: the state occupies either the upper part (starting two rows
 //! in) or the lower part. A step from the upper part walks the rows upward and writes row `y`
 //! where source row `y - 2` lies, which the rows before `y` were the last to read; a step
