@@ -44,13 +44,11 @@
 use std::time::Instant;
 
 use flow_solver::body::{Body, Shape};
-use flow_solver::collision::Relaxation;
 use flow_solver::geometry::car::DEFAULT_RESOLUTION;
-use flow_solver::lattice::Lattice;
 use flow_solver::prescribed_stop::{STEP, car_settings, prescribed_stop};
-use flow_solver::refinement::{Grid, Region};
 use flow_solver::simulation::FlowSimulation;
 use flow_solver::validation::square::square_cylinder;
+use flow_solver::validation::throughput::{HeavingInBlocks, stream_lattice};
 use rayon::prelude::*;
 
 fn main() {
@@ -105,7 +103,7 @@ fn main() {
             let mut triad = Triad::new();
             let at_rest = triad.beside(|| Ok(lattice_mlups(side, steps, 0.0)));
             let in_stream = triad.beside(|| Ok(lattice_mlups(side, steps, 0.05)));
-            let refined = triad.beside(|| Ok(refined_mlups(side, steps)));
+            let refined = triad.beside(|| refined_mlups(side, steps));
             let car = triad.beside(|| car_mlups(steps));
             let cases = [
                 ("towed, fluid at rest", at_rest),
@@ -253,48 +251,26 @@ fn lattice_mlups(side: usize, steps: usize, stream: f64) -> Measured {
 /// The best and the median MLUPS (updates of all levels) over blocks of [`BLOCK`] root steps
 /// of the cylinder heaving across a stream of 0.05 inside two nested refined blocks, on a
 /// root lattice of `side / 2` x `side / 2`.
-fn refined_mlups(side: usize, steps: usize) -> Measured {
-    let scale = side as f64 / 1000.0;
-    let side = side / 2;
-    let mut grid = Grid::new(stream_lattice(side, 0.51, 0.05));
-    let quarter = side / 4;
-    let region = Region {
-        x0: quarter,
-        x1: side - quarter,
-        y0: quarter,
-        y1: side - quarter,
-    };
-    let middle = grid.refine(0, region).expect("the block fits");
-    let inner = grid.refine(middle, region).expect("the block fits");
-    let (velocity, start) = ((0.0, 0.01), (200.0 * scale, 250.0 * scale + 0.3));
-    grid.lattice_mut(inner).add_body(Body {
-        velocity,
-        ..Body::at(
-            Shape::Circle {
-                radius: 50.0 * scale,
-            },
-            start,
-        )
-    });
-    grid.step();
-    grid.step();
-    let updates = grid.updates_per_step();
+fn refined_mlups(side: usize, steps: usize) -> anyhow::Result<Measured> {
+    let mut case = HeavingInBlocks::new(side)?;
+    // Two untimed steps, as on the uniform lattice.
+    case.step();
+    case.step();
+    let updates = case.grid.updates_per_step();
     let mut rates = Vec::new();
-    let mut n = 0;
     for _ in 0..steps.div_ceil(BLOCK) {
         let began = Instant::now();
         for _ in 0..BLOCK {
-            n += 1;
-            grid.step();
-            // Four steps of the inner block per root step.
-            let position = (start.0, start.1 + 4.0 * velocity.1 * n as f64);
-            grid.lattice_mut(inner)
-                .move_body(0, position, 0.0, velocity, 0.0);
+            case.step();
         }
         let seconds = began.elapsed().as_secs_f64();
         rates.push((updates * BLOCK) as f64 / seconds / 1e6);
     }
-    Measured::of(rates, grid.heap_bytes(), grid.cell_count())
+    Ok(Measured::of(
+        rates,
+        case.grid.heap_bytes(),
+        case.grid.cell_count(),
+    ))
 }
 
 /// The best and the median MLUPS (updates of all levels) over communication steps of the
@@ -321,16 +297,6 @@ fn car_mlups(steps: usize) -> anyhow::Result<Measured> {
     }
     let grid = flow.grid();
     Ok(Measured::of(rates, grid.heap_bytes(), grid.cell_count()))
-}
-
-/// A periodic `side` x `side` lattice streaming at `stream` along x, with the production
-/// collision (relaxation time `tau`, Smagorinsky 0.1).
-fn stream_lattice(side: usize, tau: f64, stream: f64) -> Lattice {
-    let relaxation = Relaxation {
-        tau,
-        smagorinsky: 0.1,
-    };
-    Lattice::filled(side, side, relaxation, |_, _| (1.0, stream, 0.0))
 }
 
 /// One case's rates and memory.

@@ -10,30 +10,21 @@
 //! The first step, which touches the second population buffer for the first time, is not
 //! timed.
 
+mod lattice_args;
 mod profile_args;
 
 use std::time::Instant;
 
-use flow_solver::collision::Relaxation;
-use flow_solver::lattice::Lattice;
+use flow_solver::validation::throughput::stream_lattice;
 
 /// Steps per timed block.
 const BLOCK: usize = 3;
 
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let side = profile_args::count(&args, 0, 1000, "the lattice's side")?;
-    let blocks = profile_args::count(&args, 1, 15, "the number of blocks")?;
-    let threads = profile_args::count(&args, 2, 1, "the number of threads")?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()?;
-    let best = pool.install(|| {
-        let relaxation = Relaxation {
-            tau: 0.52,
-            smagorinsky: 0.1,
-        };
-        let mut lattice = Lattice::filled(side, side, relaxation, |_, _| (1.0, 0.05, 0.0));
+    let args = lattice_args::LatticeArgs::of_args()?;
+    let (side, blocks, threads) = (args.side, args.blocks, args.threads);
+    let best = args.pool()?.install(|| {
+        let mut lattice = stream_lattice(side, 0.52, 0.05);
         lattice.step();
         let mut best = 0.0f64;
         for _ in 0..blocks {

@@ -896,7 +896,7 @@ impl Lattice {
         let links = &self.links;
         let mut open_before = column_open(lo - 1);
         let mut open_here = column_open(lo);
-        let mut interior = |x: usize| {
+        let interior = |x: usize| {
             let open_after = column_open(x + 1);
             let result = open_before
                 && open_here
@@ -906,29 +906,7 @@ impl Lattice {
             (open_before, open_here) = (open_here, open_after);
             result
         };
-        let old = &self.runs[y];
-        let mut runs = std::mem::take(&mut self.spare_runs);
-        runs.clear();
-        let push = push_joined;
-        // The old runs, clipped to the columns before the window, then the window's own
-        // runs, then the old runs clipped to the columns after it.
-        for &(x0, x1) in old.iter().take_while(|run| run.0 < lo) {
-            push(&mut runs, (x0, x1.min(lo)));
-        }
-        let mut start = None;
-        for x in lo..hi {
-            if interior(x) {
-                start.get_or_insert(x);
-            } else if let Some(x0) = start.take() {
-                push(&mut runs, (x0, x));
-            }
-        }
-        if let Some(x0) = start {
-            push(&mut runs, (x0, hi));
-        }
-        for &(x0, x1) in old.iter().skip_while(|run| run.1 <= hi) {
-            push(&mut runs, (x0.max(hi), x1));
-        }
+        let runs = splice_ranges(&self.runs[y], &mut self.spare_runs, lo..hi, interior);
         self.spare_runs = std::mem::replace(&mut self.runs[y], runs);
     }
 
@@ -942,28 +920,17 @@ impl Lattice {
         }
         let here = &self.cells[y * nx..(y + 1) * nx];
         let mut runs = self.runs[y].iter().skip_while(|run| run.1 <= lo).peekable();
-        let old = &self.general_spans[y];
-        let mut spans = std::mem::take(&mut self.spare_spans);
-        spans.clear();
-        for &(x0, x1) in old.iter().take_while(|span| span.0 < lo) {
-            push_joined(&mut spans, (x0, x1.min(lo)));
-        }
-        let mut start = None;
-        for (x, &cell) in here.iter().enumerate().take(hi).skip(lo) {
+        let general = |x: usize| {
             while runs.next_if(|run| run.1 <= x).is_some() {}
             let in_run = runs.peek().is_some_and(|run| run.0 <= x);
-            if !in_run && cell == Cell::Fluid {
-                start.get_or_insert(x);
-            } else if let Some(x0) = start.take() {
-                push_joined(&mut spans, (x0, x));
-            }
-        }
-        if let Some(x0) = start {
-            push_joined(&mut spans, (x0, hi));
-        }
-        for &(x0, x1) in old.iter().skip_while(|span| span.1 <= hi) {
-            push_joined(&mut spans, (x0.max(hi), x1));
-        }
+            !in_run && here[x] == Cell::Fluid
+        };
+        let spans = splice_ranges(
+            &self.general_spans[y],
+            &mut self.spare_spans,
+            lo..hi,
+            general,
+        );
         self.spare_spans = std::mem::replace(&mut self.general_spans[y], spans);
     }
 
@@ -1473,6 +1440,39 @@ impl RowStep<'_> {
             absorber.absorb_row(y, out.populations, out.rho, out.ux, out.uy);
         }
     }
+}
+
+/// A row's column ranges after the columns `window` changed: those of `old` clipped to the
+/// columns before the window, then the ranges of the window's columns `x` (in order) for which
+/// `inside(x)` holds, then those of `old` clipped to the columns after it, touching ranges
+/// joined; built in `spare` (cleared first), whose allocation it takes.
+fn splice_ranges(
+    old: &[(usize, usize)],
+    spare: &mut Vec<(usize, usize)>,
+    window: std::ops::Range<usize>,
+    mut inside: impl FnMut(usize) -> bool,
+) -> Vec<(usize, usize)> {
+    let (lo, hi) = (window.start, window.end);
+    let mut ranges = std::mem::take(spare);
+    ranges.clear();
+    for &(x0, x1) in old.iter().take_while(|range| range.0 < lo) {
+        push_joined(&mut ranges, (x0, x1.min(lo)));
+    }
+    let mut start = None;
+    for x in window {
+        if inside(x) {
+            start.get_or_insert(x);
+        } else if let Some(x0) = start.take() {
+            push_joined(&mut ranges, (x0, x));
+        }
+    }
+    if let Some(x0) = start {
+        push_joined(&mut ranges, (x0, hi));
+    }
+    for &(x0, x1) in old.iter().skip_while(|range| range.1 <= hi) {
+        push_joined(&mut ranges, (x0.max(hi), x1));
+    }
+    ranges
 }
 
 /// Appends the column range `[x0, x1)` to `ranges`, joining it to the last if they touch;

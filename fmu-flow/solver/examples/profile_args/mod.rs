@@ -1,5 +1,5 @@
-//! What the profiling examples (`car_profile`, `uniform_profile`) share: their positional
-//! arguments.
+//! What the profiling examples (`car_profile`, `uniform_profile`, `refined_profile`) share:
+//! their positional arguments.
 
 use anyhow::{Context, Result};
 

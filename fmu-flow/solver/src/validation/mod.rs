@@ -9,6 +9,7 @@ pub mod galloping;
 pub mod moving;
 pub mod refinement;
 pub mod square;
+pub mod throughput;
 
 pub use dfg::{
     DFG_2D1_BOUNDS, DFG_2D2_BOUNDS, DFG_2D3_BOUNDS, PeriodicResult, RefinedSpan,
