@@ -4,9 +4,8 @@
 //! 1000 x 1000 lattice with 1 and 2 threads, next to the memory-bandwidth limit of the same
 //! kernel: a triad loop `a = b + s c` measures the bandwidth in the same run, right before
 //! and right after each case, and the limit is that bandwidth over the kernel's bytes per
-//! cell update. Each case also gives the memory its
-//! lattices hold on the heap per cell (`Lattice::heap_bytes`; a refined grid's cells of every
-//! level counted once).
+//! cell update. Each case also gives the memory its lattices hold on the heap per cell
+//! (`Lattice::heap_bytes`; a refined grid's cells of every level counted once).
 //!
 //! Bytes per cell update (the traffic of the interior fast path, which nearly all cells take):
 //! nine f32 populations read and nine written (72 B), density and velocity written as f32

@@ -4,10 +4,10 @@
 //! `(y * 9 + q) * nx + x`, so a row's nine direction arrays are contiguous and blocks of rows
 //! are updated in parallel (rayon) without sharing. Populations are stored as `f32` deviations
 //! from the rest weights (`f - w`), which keeps round-off near the level of the small
-//! deviations that carry the flow. One buffer, streamed in place: the step reads the post-collision
-//! populations of the last step and writes the new ones two rows away, over rows no cell
-//! reads any more (`lattice::populations`), so it neither allocates nor waits on memory for
-//! the lines it writes.
+//! deviations that carry the flow. One buffer, streamed in place: the step reads the
+//! post-collision populations of the last step and writes the new ones two rows away, over
+//! rows no cell reads any more (`lattice::populations`), so it neither allocates nor waits on
+//! memory for the lines it writes.
 //!
 //! Two paths through the step. Most cells are *interior*: fluid cells away from the first and last
 //! column whose eight neighbours are all fluid, inlet or outlet cells, so plain streaming fills all
@@ -1180,14 +1180,11 @@ impl<'a, 's> StepContext<'a, 's> {
         }
     }
 
-    /// Streams and collides the fluid cells `xs` of row `y` (a general span) one by one,
-    /// with every kind of neighbour and the `f64` collision.
+    /// Streams and collides the cells `xs` of row `y`, a general span (all fluid), one by
+    /// one, with every kind of neighbour and the `f64` collision.
     fn general_cells(&self, out: &mut RowOut, y: usize, xs: std::ops::Range<usize>) {
         let nx = self.nx;
         for x in xs {
-            if self.cells[y * nx + x] != Cell::Fluid {
-                continue;
-            }
             let (f, force) = self.wall_closed_populations(x, y);
             let (post, moments) =
                 if self.walls == WallCollision::Trt && self.links.has_links(y * nx + x) {
@@ -1378,40 +1375,33 @@ impl RowStep<'_> {
             ux,
             uy,
         } = slices;
-        let nx = self.context.nx;
+        let (nx, walk) = (self.context.nx, self.walk);
         let row = 9 * nx;
-        let moments = |y: usize| (y - rows.start) * nx..(y - rows.start + 1) * nx;
-        match self.walk {
-            Walk::Upward => {
-                for y in rows.clone() {
-                    let area = self.walk.destination_area(y) - first_area;
+        for i in 0..rows.len() {
+            let y = walk.row(&rows, i);
+            let area = walk.destination_area(y) - first_area;
+            // The areas the row has not written yet lie after it walking up, before it down.
+            let (populations, source) = match walk {
+                Walk::Upward => {
                     let (written, unread) = areas.split_at_mut((area + 1) * row);
-                    let source = Source::rows(unread, y + 1, self.walk, self.saved, row);
-                    let cells = moments(y);
-                    let out = RowOut {
-                        populations: &mut written[area * row..],
-                        rho: &mut rho[cells.clone()],
-                        ux: &mut ux[cells.clone()],
-                        uy: &mut uy[cells],
-                    };
-                    self.row(y, (y + 1 < rows.end).then_some(y + 1), source, out);
+                    let source = Source::rows(unread, y + 1, walk, self.saved, row);
+                    (&mut written[area * row..], source)
                 }
-            }
-            Walk::Downward => {
-                for y in rows.clone().rev() {
-                    let area = self.walk.destination_area(y) - first_area;
+                Walk::Downward => {
                     let (unread, written) = areas.split_at_mut(area * row);
-                    let source = Source::rows(unread, first_area, self.walk, self.saved, row);
-                    let cells = moments(y);
-                    let out = RowOut {
-                        populations: &mut written[..row],
-                        rho: &mut rho[cells.clone()],
-                        ux: &mut ux[cells.clone()],
-                        uy: &mut uy[cells],
-                    };
-                    self.row(y, (y > rows.start).then(|| y - 1), source, out);
+                    let source = Source::rows(unread, first_area, walk, self.saved, row);
+                    (&mut written[..row], source)
                 }
-            }
+            };
+            let cells = (y - rows.start) * nx..(y - rows.start + 1) * nx;
+            let out = RowOut {
+                populations,
+                rho: &mut rho[cells.clone()],
+                ux: &mut ux[cells.clone()],
+                uy: &mut uy[cells],
+            };
+            let next = (i + 1 < rows.len()).then(|| walk.row(&rows, i + 1));
+            self.row(y, next, source, out);
         }
     }
 
@@ -1633,7 +1623,8 @@ mod tests {
     }
 
     /// A lattice of 10 000 cells (stepped in blocks) with a moving cylinder, a stream across
-    /// the periodic seam, and a sponge, after `steps` steps on a pool of `threads` threads.
+    /// the periodic seam and the hybrid stress, after `steps` steps on a pool of `threads`
+    /// threads.
     fn stepped_in_blocks(threads: usize, steps: usize) -> Lattice {
         use crate::validation::moving::{circle, uniform_box};
         let pool = rayon::ThreadPoolBuilder::new()

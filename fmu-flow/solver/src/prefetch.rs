@@ -3,7 +3,8 @@
 //! The hardware prefetchers follow the step's streams (a run reads nine direction arrays of
 //! three rows, and writes twelve) too late on their own, and not at all across a row's end or
 //! to the scattered sources of the general path's cells; a line asked for early has arrived
-//! when it is needed (docs/performance.md, "Prefetching the streams and storing in place").
+//! when it is needed (docs/performance.md, "Prefetch instructions, in-place streaming, the
+//! coupling on both threads").
 //! The hint changes no value, so results do not depend on it.
 //!
 //! On x86-64 it is the `prefetcht0` instruction through `safe_arch`'s safe wrapper (this crate

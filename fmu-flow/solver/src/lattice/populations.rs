@@ -63,6 +63,14 @@ impl Walk {
             Walk::Downward => y + SHIFT_ROWS,
         }
     }
+
+    /// The `i`-th row of `rows` in the walk's order.
+    pub(super) fn row(self, rows: &std::ops::Range<usize>, i: usize) -> usize {
+        match self {
+            Walk::Upward => rows.start + i,
+            Walk::Downward => rows.end - 1 - i,
+        }
+    }
 }
 
 impl Populations {

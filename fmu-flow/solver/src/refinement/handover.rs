@@ -14,9 +14,9 @@ use super::{Block, Pass};
 use crate::collision::{Moments, VELOCITIES};
 use crate::lattice::{Cell, Lattice};
 
-/// Copies per piece of a plan that rayon's threads share: a large block's ring takes tens of
-/// thousands per step, which one thread alone spent a sixth of the refined benchmark's time
-/// on while the other waited (docs/performance.md); a small block's stay on one thread.
+/// Copies per piece of a plan that rayon's threads share: a large block's ring takes nine per
+/// ghost cell every step, on one thread 9 % of the refined benchmark's samples while the
+/// other waited (docs/performance.md); a small block's stay on one thread.
 const PARALLEL_COPIES: usize = 2048;
 
 /// One population a ghost cell takes from its parent in explosion.
